@@ -1,0 +1,29 @@
+# rigcal_add_library(NAME SRCS a.cc b.cc DEPS dep1 dep2 [PRIVATE_DEPS ...])
+# Creates target rigcal_<NAME> with the project's include dir and warnings.
+function(rigcal_add_library name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(rigcal_${name} STATIC ${ARG_SRCS})
+  target_include_directories(rigcal_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(rigcal_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  rigcal_set_warnings(rigcal_${name})
+endfunction()
+
+function(rigcal_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+# rigcal_add_test(MODULE NAME SRCS x_test.cc DEPS rigcal_x)
+# Creates test executable <MODULE>_<NAME> registered with CTest as MODULE/NAME.
+function(rigcal_add_test module name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  set(target ${module}_${name})
+  add_executable(${target} ${ARG_SRCS})
+  target_link_libraries(${target} PRIVATE ${ARG_DEPS} rigcal_testing GTest::gtest)
+  rigcal_set_warnings(${target})
+  target_compile_definitions(${target} PRIVATE
+    RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}"
+    RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}"
+    RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${module}/${name} COMMAND ${target})
+  set_tests_properties(${module}/${name} PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,6 @@
+add_subdirectory(util)
+add_subdirectory(geometry)
+add_subdirectory(camera)
+add_subdirectory(board)
+add_subdirectory(io)
+add_subdirectory(cli)

@@ -1,0 +1,69 @@
+#include "rigcal/util/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  std::string tmpl = path + ".tmp.XXXXXX";
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  const int fd = mkstemp(name.data());
+  if (fd < 0) {
+    throw InputError(path, "", std::string("cannot create output file (") + std::strerror(errno) +
+                                   "); check that the folder exists and is writable");
+  }
+  const std::string tmp_path(name.data());
+  auto fail = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(tmp_path.c_str());
+    throw InputError(path, "", std::string(what) + " (" + std::strerror(err) +
+                                   "); free disk space or choose another --out folder");
+  };
+  const char* data = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write output file");
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("cannot flush output file");
+  // mkstemp creates 0600; results are meant to be shared like any other file.
+  ::fchmod(fd, 0644);
+  if (::close(fd) != 0) {
+    std::remove(tmp_path.c_str());
+    throw InputError(path, "", std::string("cannot close output file (") + std::strerror(errno) + ")");
+  }
+  if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp_path.c_str());
+    throw InputError(path, "", std::string("cannot replace output file (") + std::strerror(err) + ")");
+  }
+}
+
+std::string ReadFileToString(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file for reading; check the path");
+  std::ostringstream out;
+  out << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "read error");
+  return out.str();
+}
+
+}  // namespace rigcal

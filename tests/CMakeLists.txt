@@ -1,0 +1,11 @@
+add_library(rigcal_testing STATIC testing/test_main.cc testing/test_util.cc)
+target_include_directories(rigcal_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(rigcal_testing PUBLIC rigcal_geometry GTest::gtest GTest::gmock)
+target_compile_definitions(rigcal_testing PRIVATE RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+add_subdirectory(util)
+add_subdirectory(geometry)
+add_subdirectory(camera)
+add_subdirectory(board)
+add_subdirectory(io)
+add_subdirectory(cli)

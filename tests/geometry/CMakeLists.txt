@@ -1,0 +1,4 @@
+rigcal_add_test(geometry rotation_test SRCS rotation_test.cc DEPS rigcal_geometry)
+rigcal_add_test(geometry rigid3_test SRCS rigid3_test.cc DEPS rigcal_geometry)
+rigcal_add_test(geometry covariance_propagation_test SRCS covariance_propagation_test.cc DEPS rigcal_geometry)
+rigcal_add_test(geometry se3_manifold_test SRCS se3_manifold_test.cc DEPS rigcal_geometry)

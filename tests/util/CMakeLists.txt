@@ -1,0 +1,2 @@
+rigcal_add_test(util error_test SRCS error_test.cc DEPS rigcal_util)
+rigcal_add_test(util atomic_file_test SRCS atomic_file_test.cc DEPS rigcal_util)
