@@ -1,6 +1,10 @@
+# Modules in layering order (STYLE.md): each links only the ones above it.
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)
 add_subdirectory(board)
 add_subdirectory(io)
+add_subdirectory(pose)
+add_subdirectory(simulation)
+add_subdirectory(report)
 add_subdirectory(cli)

@@ -1,0 +1,19 @@
+// Shared plumbing for rigcal's subcommands: every Run* function takes the
+// arguments after the subcommand name and returns a process exit status
+// (rigcal::ExitCode). RunGuarded turns the exceptions that escape a command
+// into one-line messages on stderr and the documented exit status:
+//   InputError      -> "rigcal <cmd>: error: <file>: '<field>': <problem>", exit 2
+//   CLI11 usage     -> CLI11's message, exit 2 (exit 0 for --help)
+//   anything else   -> "rigcal <cmd>: internal error: ...", exit 1
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace rigcal::cli {
+
+using CommandFn = std::function<int(int argc, char** argv)>;
+
+int RunGuarded(const std::string& command_name, const CommandFn& fn, int argc, char** argv);
+
+}  // namespace rigcal::cli

@@ -1,0 +1,107 @@
+// Reading and writing Kalibr camchain.yaml files (CONVENTIONS.md):
+//
+//   cam0:
+//     camera_model: pinhole
+//     intrinsics: [fu, fv, pu, pv]           # pixels
+//     distortion_model: radtan               # or equidistant
+//     distortion_coeffs: [k1, k2, r1, r2]    # equidistant: [k1, k2, k3, k4]
+//     resolution: [width, height]            # pixels
+//   cam1:
+//     ...
+//     T_cn_cnm1:                             # T_cam1_cam0: maps cam0 points into cam1
+//     - [r11, r12, r13, tx]                  # metres
+//     - [r21, r22, r23, ty]
+//     - [r31, r32, r33, tz]
+//     - [0.0, 0.0, 0.0, 1.0]
+//
+// On read, Kalibr's other per-camera keys rostopic, cam_overlaps, T_cam_imu and
+// timeshift_cam_imu are accepted and ignored; any other key is an error.
+// T_cn_cnm1 is optional (a camchain may give intrinsics only) but only for
+// cameras n >= 1.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rigcal/geometry/rigid3.h"
+
+namespace rigcal {
+
+// One camera's intrinsics as Kalibr writes them. Bridged to rigcal::Camera
+// (camera/camera.h) outside this module.
+struct CameraIntrinsics {
+  std::string camera_model = "pinhole";                     // only "pinhole" is supported
+  std::string distortion_model = "radtan";                  // "radtan" or "equidistant"
+  std::array<double, 4> intrinsics = {0.0, 0.0, 0.0, 0.0};  // [fu, fv, pu, pv], pixels
+  // radtan: [k1, k2, r1, r2] (= OpenCV k1, k2, p1, p2); equidistant: [k1, k2, k3, k4].
+  std::vector<double> distortion_coeffs = {0.0, 0.0, 0.0, 0.0};
+  int width = 0;   // pixels, > 0
+  int height = 0;  // pixels, > 0
+
+  // Throws InputError (empty file; field = the camchain key, e.g.
+  // "distortion_coeffs") for an unsupported model, a coefficient count other
+  // than 4, non-finite values, non-positive focal lengths or resolution.
+  void Check() const;
+};
+
+struct CamchainCamera {
+  CameraIntrinsics intrinsics;
+  // T_cam(n)_cam(n-1): maps points in cam(n-1)'s frame into cam(n)'s. Must be
+  // empty for cam0; may be empty for n >= 1 when the extrinsics are unknown.
+  std::optional<Rigid3> T_cn_cnm1;
+};
+
+struct Camchain {
+  std::vector<CamchainCamera> cameras;  // cameras[n] is "camn"
+
+  // True when every camera n >= 1 has T_cn_cnm1.
+  bool HasAllExtrinsics() const;
+  // Throws InputError (empty file; field e.g. "cam1.resolution") when a
+  // camera fails CameraIntrinsics::Check(), cam0 has T_cn_cnm1, a translation
+  // is not finite, or the chain is empty.
+  void Check() const;
+};
+
+// Reads the camchain at `path`. Throws InputError naming the file, the key
+// (e.g. "cam1.T_cn_cnm1") and what is expected for: YAML syntax errors (with
+// yaml-cpp's line and column), a top level that is not cam0, cam1, ...
+// numbered contiguously from cam0, missing or unknown keys, wrong types,
+// intrinsics that are not 4 numbers, distortion_coeffs that are not 4
+// numbers, a resolution that is not 2 positive integers, and a T_cn_cnm1
+// that is not a 4x4 rigid transform (rotation orthonormal with determinant +1
+// within 1e-6, last row exactly 0 0 0 1).
+Camchain ReadCamchainYaml(const std::string& path);
+
+// Same, from YAML text; `source_name` is used as the file name in errors.
+Camchain ParseCamchainYaml(const std::string& yaml_text, const std::string& source_name);
+
+// Serialises the chain in Kalibr's layout. Every number is written with the
+// shortest decimal form that reads back to the same double (at most 17
+// significant digits, always with a '.' so that PyYAML/Kalibr read a float),
+// so Parse(ToString(c)) reproduces intrinsics, distortion, resolution and
+// translations bit-exactly. T_cn_cnm1 is written as rotation.ToMatrix();
+// reading turns the matrix back into a quaternion, so the rotation returns to
+// within rounding (~1e-16), not bit-exactly. Throws InputError when `chain`
+// fails Check().
+std::string CamchainYamlToString(const Camchain& chain);
+
+// Writes CamchainYamlToString(chain) to `path` atomically (WriteFileAtomically).
+// Throws InputError when the chain is invalid or the file cannot be written.
+void WriteCamchainYaml(const std::string& path, const Camchain& chain);
+
+}  // namespace rigcal
+
+#include "rigcal/camera/camera.h"
+
+namespace rigcal {
+
+// Converts camchain intrinsics to a run-time Camera (model from
+// camera_model + distortion_model). Throws InputError naming `file` when the
+// model is unsupported or the values fail Camera::Check().
+Camera ToCamera(const CameraIntrinsics& intrinsics, const std::string& file = "");
+// Converts a Camera to camchain intrinsics (Kalibr model names).
+CameraIntrinsics FromCamera(const Camera& camera);
+
+}  // namespace rigcal

@@ -1,0 +1,3 @@
+rigcal_add_library(board
+  SRCS board.cc
+  DEPS rigcal_util Eigen3::Eigen)

@@ -1,0 +1,263 @@
+#include "rigcal/board/board.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <utility>
+
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+// Shortest text that reads back as `value`.
+std::string Str(double value) {
+  std::string text;
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::ostringstream out;
+    out.precision(precision);
+    out << value;
+    text = out.str();
+    if (std::strtod(text.c_str(), nullptr) == value) break;
+  }
+  return text;
+}
+
+void CheckCount(int value, const char* field, const char* what, int max_value) {
+  if (value < 2 || value > max_value) {
+    throw InputError("", field,
+                     "is " + std::to_string(value) + "; expected an integer from 2 to " +
+                         std::to_string(max_value) + " (" + what + ")");
+  }
+}
+
+void CheckPositive(double value, const char* field, const char* what) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    throw InputError("", field, "is " + Str(value) + "; expected a positive number (" + what + ")");
+  }
+}
+
+void CheckBoardId(int board_id) {
+  if (board_id < 0) {
+    throw InputError("", "id", "is " + std::to_string(board_id) + "; expected a board id >= 0");
+  }
+}
+
+}  // namespace
+
+const char* BoardTypeName(BoardType type) {
+  switch (type) {
+    case BoardType::kAprilGrid:
+      return "aprilgrid";
+    case BoardType::kCheckerboard:
+      return "checkerboard";
+  }
+  return "unknown";
+}
+
+void AprilGridParams::Check() const {
+  CheckCount(tag_rows, "tagRows", "number of tag rows", kNumTag36h11Codes);
+  CheckCount(tag_cols, "tagCols", "number of tag columns", kNumTag36h11Codes);
+  CheckPositive(tag_size, "tagSize", "edge of a tag's black square in metres");
+  CheckPositive(tag_spacing, "tagSpacing", "gap between tags as a ratio of tagSize, e.g. 0.3");
+  if (tag_id_offset < 0) {
+    throw InputError("", "tagIdOffset",
+                     "is " + std::to_string(tag_id_offset) + "; expected a tag id >= 0");
+  }
+  const long long last =
+      static_cast<long long>(tag_id_offset) + static_cast<long long>(tag_rows) * tag_cols - 1;
+  if (last >= kNumTag36h11Codes) {
+    throw InputError("", "tagRows",
+                     "tagIdOffset " + std::to_string(tag_id_offset) + " + tagRows " +
+                         std::to_string(tag_rows) + " x tagCols " + std::to_string(tag_cols) +
+                         " needs tag ids up to " + std::to_string(last) +
+                         ", but tag36h11 has only ids 0.." + std::to_string(kNumTag36h11Codes - 1));
+  }
+}
+
+void CheckerboardParams::Check() const {
+  CheckCount(rows, "targetRows", "inner corners along a column", kMaxCheckerboardCorners);
+  CheckCount(cols, "targetCols", "inner corners along a row", kMaxCheckerboardCorners);
+  CheckPositive(row_spacing, "rowSpacingMeters", "distance between corner rows in metres");
+  CheckPositive(col_spacing, "colSpacingMeters", "distance between corner columns in metres");
+}
+
+Board MakeAprilGrid(const AprilGridParams& params, int board_id) {
+  params.Check();
+  CheckBoardId(board_id);
+  Board board;
+  board.type_ = BoardType::kAprilGrid;
+  board.id_ = board_id;
+  board.aprilgrid_ = params;
+  const double s = params.tag_size;
+  const double pitch = s + params.tag_spacing * s;
+  for (int row = 0; row < params.tag_rows; ++row) {
+    for (int col = 0; col < params.tag_cols; ++col) {
+      const int tag_id = params.tag_id_offset + row * params.tag_cols + col;
+      const double x0 = col * pitch;
+      const double y0 = row * pitch;
+      board.corners_[4 * tag_id + 0] = Eigen::Vector3d(x0, y0, 0.0);
+      board.corners_[4 * tag_id + 1] = Eigen::Vector3d(x0 + s, y0, 0.0);
+      board.corners_[4 * tag_id + 2] = Eigen::Vector3d(x0 + s, y0 + s, 0.0);
+      board.corners_[4 * tag_id + 3] = Eigen::Vector3d(x0, y0 + s, 0.0);
+    }
+  }
+  return board;
+}
+
+Board MakeCheckerboard(const CheckerboardParams& params, int board_id) {
+  params.Check();
+  CheckBoardId(board_id);
+  Board board;
+  board.type_ = BoardType::kCheckerboard;
+  board.id_ = board_id;
+  board.checkerboard_ = params;
+  for (int row = 0; row < params.rows; ++row) {
+    for (int col = 0; col < params.cols; ++col) {
+      board.corners_[row * params.cols + col] =
+          Eigen::Vector3d(col * params.col_spacing, row * params.row_spacing, 0.0);
+    }
+  }
+  return board;
+}
+
+const AprilGridParams& Board::aprilgrid() const {
+  RIGCAL_CHECK(IsAprilGrid()) << "board " << id_ << " is a " << BoardTypeName(type_);
+  return aprilgrid_;
+}
+
+const CheckerboardParams& Board::checkerboard() const {
+  RIGCAL_CHECK(IsCheckerboard()) << "board " << id_ << " is a " << BoardTypeName(type_);
+  return checkerboard_;
+}
+
+const Eigen::Vector3d& Board::CornerPoint(int corner_id) const {
+  const auto it = corners_.find(corner_id);
+  RIGCAL_CHECK(it != corners_.end()) << "corner " << corner_id << " is not on board " << id_;
+  return it->second;
+}
+
+Eigen::Vector2d Board::Size() const {
+  if (IsCheckerboard()) {
+    return Eigen::Vector2d((checkerboard_.cols - 1) * checkerboard_.col_spacing,
+                           (checkerboard_.rows - 1) * checkerboard_.row_spacing);
+  }
+  const double s = aprilgrid_.tag_size;
+  const double g = aprilgrid_.tag_spacing * s;
+  return Eigen::Vector2d(aprilgrid_.tag_cols * s + (aprilgrid_.tag_cols - 1) * g,
+                         aprilgrid_.tag_rows * s + (aprilgrid_.tag_rows - 1) * g);
+}
+
+int Board::NumTags() const { return aprilgrid().tag_rows * aprilgrid().tag_cols; }
+int Board::FirstTagId() const { return aprilgrid().tag_id_offset; }
+int Board::LastTagId() const { return aprilgrid().LastTagId(); }
+
+bool Board::HasTag(int tag_id) const {
+  return IsAprilGrid() && tag_id >= aprilgrid_.tag_id_offset && tag_id <= aprilgrid_.LastTagId();
+}
+
+int Board::TagRow(int tag_id) const {
+  RIGCAL_CHECK(HasTag(tag_id)) << "tag " << tag_id << " is not on board " << id_;
+  return (tag_id - aprilgrid_.tag_id_offset) / aprilgrid_.tag_cols;
+}
+
+int Board::TagCol(int tag_id) const {
+  RIGCAL_CHECK(HasTag(tag_id)) << "tag " << tag_id << " is not on board " << id_;
+  return (tag_id - aprilgrid_.tag_id_offset) % aprilgrid_.tag_cols;
+}
+
+std::array<int, 4> Board::TagCornerIds(int tag_id) const {
+  RIGCAL_CHECK(HasTag(tag_id)) << "tag " << tag_id << " is not on board " << id_;
+  return {4 * tag_id, 4 * tag_id + 1, 4 * tag_id + 2, 4 * tag_id + 3};
+}
+
+Eigen::Vector3d Board::TagCenter(int tag_id) const {
+  RIGCAL_CHECK(HasTag(tag_id)) << "tag " << tag_id << " is not on board " << id_;
+  const double half = 0.5 * aprilgrid_.tag_size;
+  return CornerPoint(4 * tag_id) + Eigen::Vector3d(half, half, 0.0);
+}
+
+int Board::TagIdOfCorner(int corner_id) const {
+  RIGCAL_CHECK(IsAprilGrid() && HasCorner(corner_id))
+      << "corner " << corner_id << " is not an AprilGrid corner of board " << id_;
+  return corner_id / 4;
+}
+
+int Board::Rows() const { return checkerboard().rows; }
+int Board::Cols() const { return checkerboard().cols; }
+
+int Board::CheckerboardCornerId(int row, int col) const {
+  RIGCAL_CHECK(row >= 0 && row < Rows() && col >= 0 && col < Cols())
+      << "corner (" << row << ", " << col << ") outside the " << Rows() << "x" << Cols()
+      << " checkerboard";
+  return row * Cols() + col;
+}
+
+std::string Board::Description() const {
+  std::ostringstream out;
+  out << "board " << id_ << ": ";
+  if (IsAprilGrid()) {
+    out << "aprilgrid " << aprilgrid_.tag_rows << "x" << aprilgrid_.tag_cols
+        << " tags (tagRows x tagCols), tagSize " << aprilgrid_.tag_size << " m, tagSpacing "
+        << aprilgrid_.tag_spacing << ", tag ids " << FirstTagId() << ".." << LastTagId();
+  } else {
+    out << "checkerboard " << checkerboard_.rows << "x" << checkerboard_.cols
+        << " inner corners (targetRows x targetCols), spacing " << checkerboard_.row_spacing
+        << " x " << checkerboard_.col_spacing << " m";
+  }
+  return out.str();
+}
+
+TargetSet::TargetSet(std::vector<Board> boards) : boards_(std::move(boards)) {
+  const auto field = [](size_t i, const char* key) {
+    return "targets[" + std::to_string(i) + "]." + key;
+  };
+  for (size_t i = 0; i < boards_.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (boards_[i].id() == boards_[j].id()) {
+        throw InputError("", field(i, "id"),
+                         "board id " + std::to_string(boards_[i].id()) +
+                             " is already used by targets[" + std::to_string(j) +
+                             "]; give every board a different id");
+      }
+      if (boards_[i].IsAprilGrid() && boards_[j].IsAprilGrid() &&
+          boards_[i].FirstTagId() <= boards_[j].LastTagId() &&
+          boards_[j].FirstTagId() <= boards_[i].LastTagId()) {
+        throw InputError(
+            "", field(i, "tagIdOffset"),
+            "tag ids " + std::to_string(boards_[i].FirstTagId()) + ".." +
+                std::to_string(boards_[i].LastTagId()) + " overlap tag ids " +
+                std::to_string(boards_[j].FirstTagId()) + ".." +
+                std::to_string(boards_[j].LastTagId()) + " of targets[" + std::to_string(j) +
+                "]; choose tagIdOffset so that the boards' tag id ranges are disjoint");
+      }
+    }
+  }
+}
+
+const Board& TargetSet::board(int index) const {
+  RIGCAL_CHECK(index >= 0 && index < NumBoards())
+      << "board index " << index << " out of range (" << NumBoards() << " boards)";
+  return boards_[static_cast<size_t>(index)];
+}
+
+int TargetSet::FindBoardIndexByTagId(int tag_id) const {
+  for (size_t i = 0; i < boards_.size(); ++i) {
+    if (boards_[i].HasTag(tag_id)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const Board* TargetSet::FindBoardByTagId(int tag_id) const {
+  const int index = FindBoardIndexByTagId(tag_id);
+  return index < 0 ? nullptr : &boards_[static_cast<size_t>(index)];
+}
+
+const Board* TargetSet::FindBoardById(int board_id) const {
+  for (const Board& board : boards_) {
+    if (board.id() == board_id) return &board;
+  }
+  return nullptr;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,304 @@
+#include "rigcal/io/camchain_yaml.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+#include "yaml_util.h"
+
+namespace rigcal {
+namespace {
+
+using io_internal::FormatDouble;
+using io_internal::JoinKeys;
+using io_internal::LineOf;
+using io_internal::MapEntry;
+
+constexpr double kRotationTolerance = 1e-6;
+
+const std::vector<std::string>& RequiredCameraKeys() {
+  static const std::vector<std::string> keys = {"camera_model", "intrinsics", "distortion_model",
+                                                "distortion_coeffs", "resolution"};
+  return keys;
+}
+
+// Kalibr keys that rigcal reads past without using.
+const std::vector<std::string>& IgnoredCameraKeys() {
+  static const std::vector<std::string> keys = {"rostopic", "cam_overlaps", "T_cam_imu",
+                                                "timeshift_cam_imu"};
+  return keys;
+}
+
+bool Contains(const std::vector<std::string>& keys, const std::string& key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+// "cam12" -> 12; -1 for anything else (including leading zeros such as "cam01").
+int CameraNumber(const std::string& key) {
+  if (key.size() < 4 || key.compare(0, 3, "cam") != 0 || key.size() > 3 + 6) return -1;
+  const std::string digits = key.substr(3);
+  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return -1;
+  }
+  if (digits.size() > 1 && digits[0] == '0') return -1;
+  return std::stoi(digits);
+}
+
+Rigid3 ReadTransform(const YAML::Node& node, const std::string& source, const std::string& field) {
+  const std::string expected =
+      "a 4x4 rigid transform written as 4 rows of 4 numbers, last row [0, 0, 0, 1]";
+  if (!node.IsSequence() || node.size() != 4) {
+    throw InputError(source, field,
+                     (node.IsSequence() ? "has " + std::to_string(node.size()) + " rows"
+                                        : std::string("is not a list")) +
+                         LineOf(node) + "; expected " + expected);
+  }
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    const std::vector<double> row =
+        io_internal::ReadDoubleList(node[r], source, field + "[" + std::to_string(r) + "]", 4,
+                                    "4 numbers (one row of " + expected + ")");
+    for (int c = 0; c < 4; ++c) m(r, c) = row[static_cast<size_t>(c)];
+  }
+  if (m(3, 0) != 0.0 || m(3, 1) != 0.0 || m(3, 2) != 0.0 || m(3, 3) != 1.0) {
+    std::ostringstream row;
+    row << m(3, 0) << ", " << m(3, 1) << ", " << m(3, 2) << ", " << m(3, 3);
+    throw InputError(source, field + "[3]",
+                     "is [" + row.str() + "]" + LineOf(node[3]) + "; expected [0, 0, 0, 1]");
+  }
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  const double orthonormality_error =
+      (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double det = r.determinant();
+  if (!(orthonormality_error <= kRotationTolerance) ||
+      !(std::abs(det - 1.0) <= kRotationTolerance)) {
+    std::ostringstream problem;
+    problem.precision(3);
+    problem << "has a rotation block that is not a rotation (max |R^T R - I| = "
+            << orthonormality_error << ", det R = " << det << ")" << LineOf(node)
+            << "; expected an orthonormal 3x3 block with determinant +1 within "
+            << kRotationTolerance << " (write the rotation with at least 7 significant digits)";
+    throw InputError(source, field, problem.str());
+  }
+  return Rigid3::FromMatrix(m);
+}
+
+// resolution: [width, height], two integers (their sign is checked by CameraIntrinsics::Check).
+void ReadResolution(const YAML::Node& node, const std::string& source, const std::string& field,
+                    CameraIntrinsics* intrinsics) {
+  const std::string expected = "2 positive integers [width, height] in pixels";
+  if (!node.IsSequence() || node.size() != 2) {
+    throw InputError(source, field,
+                     "is not a list of 2 values" + LineOf(node) + "; expected " + expected);
+  }
+  intrinsics->width = io_internal::ReadInt(node[0], source, field + "[0]", expected);
+  intrinsics->height = io_internal::ReadInt(node[1], source, field + "[1]", expected);
+}
+
+CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
+                           const std::string& name, int number) {
+  const std::vector<MapEntry> entries = io_internal::ReadMapping(
+      node, source, name, "a mapping with " + JoinKeys(RequiredCameraKeys()));
+  std::map<std::string, YAML::Node> values;
+  for (const MapEntry& entry : entries) {
+    const bool known = Contains(RequiredCameraKeys(), entry.key) ||
+                       Contains(IgnoredCameraKeys(), entry.key) || entry.key == "T_cn_cnm1";
+    if (!known) {
+      throw InputError(source, name + "." + entry.key,
+                       "is not a camchain key" + LineOf(entry.key_node) + "; accepted keys: " +
+                           JoinKeys(RequiredCameraKeys()) + ", T_cn_cnm1 (cam1, cam2, ...)" +
+                           " and Kalibr's " + JoinKeys(IgnoredCameraKeys()) + " (ignored)");
+    }
+    if (entry.key == "T_cn_cnm1" && number == 0) {
+      throw InputError(source, name + "." + entry.key,
+                       "is given for cam0" + LineOf(entry.key_node) +
+                           "; cam0 is the reference camera, T_cn_cnm1 belongs to cam1, cam2, ...");
+    }
+    values[entry.key] = entry.value;
+  }
+  for (const std::string& key : RequiredCameraKeys()) {
+    if (values.count(key) == 0) {
+      throw InputError(
+          source, name + "." + key,
+          "is missing" + LineOf(node) + "; every camera needs " + JoinKeys(RequiredCameraKeys()));
+    }
+  }
+  const auto field = [&](const std::string& key) { return name + "." + key; };
+  CamchainCamera camera;
+  CameraIntrinsics& in = camera.intrinsics;
+  in.camera_model =
+      io_internal::ReadString(values["camera_model"], source, field("camera_model"), "pinhole");
+  in.distortion_model = io_internal::ReadString(values["distortion_model"], source,
+                                                field("distortion_model"), "radtan or equidistant");
+  const std::vector<double> k = io_internal::ReadDoubleList(
+      values["intrinsics"], source, field("intrinsics"), 4, "4 numbers [fu, fv, pu, pv] in pixels");
+  std::copy(k.begin(), k.end(), in.intrinsics.begin());
+  in.distortion_coeffs = io_internal::ReadDoubleList(
+      values["distortion_coeffs"], source, field("distortion_coeffs"), 4,
+      "4 numbers ([k1, k2, r1, r2] for radtan, [k1, k2, k3, k4] for equidistant)");
+  ReadResolution(values["resolution"], source, field("resolution"), &in);
+  try {
+    in.Check();
+  } catch (const InputError& e) {
+    const std::string key = e.field().substr(0, e.field().find('['));
+    std::string problem = e.problem();
+    const size_t semicolon = problem.find(';');
+    problem.insert(semicolon == std::string::npos ? problem.size() : semicolon,
+                   values.count(key) ? LineOf(values[key]) : "");
+    throw InputError(source, field(e.field()), problem);
+  }
+  if (values.count("T_cn_cnm1")) {
+    camera.T_cn_cnm1 = ReadTransform(values["T_cn_cnm1"], source, field("T_cn_cnm1"));
+  }
+  return camera;
+}
+
+std::string FormatList(const double* values, size_t size) {
+  std::string out = "[";
+  for (size_t i = 0; i < size; ++i) out += (i ? ", " : "") + FormatDouble(values[i]);
+  return out + "]";
+}
+
+}  // namespace
+
+void CameraIntrinsics::Check() const {
+  if (camera_model != "pinhole") {
+    throw InputError("", "camera_model",
+                     "is '" + camera_model + "'; rigcal supports only 'pinhole'");
+  }
+  if (distortion_model != "radtan" && distortion_model != "equidistant") {
+    throw InputError("", "distortion_model",
+                     "is '" + distortion_model +
+                         "'; expected 'radtan' or 'equidistant' (for no distortion use radtan "
+                         "with distortion_coeffs [0, 0, 0, 0])");
+  }
+  if (distortion_coeffs.size() != 4) {
+    throw InputError("", "distortion_coeffs",
+                     "has " + std::to_string(distortion_coeffs.size()) +
+                         " values; expected 4 for " + distortion_model);
+  }
+  for (size_t i = 0; i < 4; ++i) {
+    if (!std::isfinite(intrinsics[i])) {
+      throw InputError("", "intrinsics[" + std::to_string(i) + "]", "is not a finite number");
+    }
+    if (!std::isfinite(distortion_coeffs[i])) {
+      throw InputError("", "distortion_coeffs[" + std::to_string(i) + "]",
+                       "is not a finite number");
+    }
+  }
+  for (size_t i = 0; i < 2; ++i) {
+    if (!(intrinsics[i] > 0.0)) {
+      std::ostringstream value;
+      value.precision(17);
+      value << intrinsics[i];
+      throw InputError("", "intrinsics[" + std::to_string(i) + "]",
+                       "is " + value.str() + "; expected a positive focal length in pixels");
+    }
+  }
+  if (width <= 0 || height <= 0) {
+    throw InputError("", "resolution",
+                     "is [" + std::to_string(width) + ", " + std::to_string(height) +
+                         "]; expected 2 positive integers [width, height] in pixels");
+  }
+}
+
+bool Camchain::HasAllExtrinsics() const {
+  for (size_t n = 1; n < cameras.size(); ++n) {
+    if (!cameras[n].T_cn_cnm1) return false;
+  }
+  return true;
+}
+
+void Camchain::Check() const {
+  if (cameras.empty()) throw InputError("", "cam0", "is missing; a camchain needs a camera");
+  for (size_t n = 0; n < cameras.size(); ++n) {
+    const std::string name = "cam" + std::to_string(n);
+    try {
+      cameras[n].intrinsics.Check();
+    } catch (const InputError& e) {
+      throw InputError("", name + "." + e.field(), e.problem());
+    }
+    if (n == 0 && cameras[n].T_cn_cnm1) {
+      throw InputError("", "cam0.T_cn_cnm1",
+                       "is set; cam0 is the reference camera and has no T_cn_cnm1");
+    }
+    if (cameras[n].T_cn_cnm1 && !cameras[n].T_cn_cnm1->translation.allFinite()) {
+      throw InputError("", name + ".T_cn_cnm1", "has a non-finite translation");
+    }
+  }
+}
+
+Camchain ParseCamchainYaml(const std::string& yaml_text, const std::string& source_name) {
+  const YAML::Node root = io_internal::LoadYaml(yaml_text, source_name);
+  const std::vector<MapEntry> entries =
+      io_internal::ReadMapping(root, source_name, "", "a mapping with cam0, cam1, ...");
+  std::map<int, const MapEntry*> by_number;
+  for (const MapEntry& entry : entries) {
+    const int number = CameraNumber(entry.key);
+    if (number < 0) {
+      throw InputError(source_name, entry.key,
+                       "is not a camera key" + LineOf(entry.key_node) +
+                           "; a camchain holds only cam0, cam1, ... (numbered from 0)");
+    }
+    by_number[number] = &entry;
+  }
+  Camchain chain;
+  int expected = 0;
+  for (const auto& [number, entry] : by_number) {
+    if (number != expected) {
+      throw InputError(source_name, entry->key,
+                       "is given but cam" + std::to_string(expected) + " is missing" +
+                           LineOf(entry->key_node) +
+                           "; cameras must be numbered contiguously from cam0");
+    }
+    chain.cameras.push_back(ParseCamera(entry->value, source_name, entry->key, number));
+    ++expected;
+  }
+  return chain;
+}
+
+Camchain ReadCamchainYaml(const std::string& path) {
+  return ParseCamchainYaml(ReadFileToString(path), path);
+}
+
+std::string CamchainYamlToString(const Camchain& chain) {
+  chain.Check();
+  std::ostringstream out;
+  out << "# Camera chain, Kalibr camchain.yaml format (written by rigcal).\n"
+      << "# intrinsics [fu, fv, pu, pv] and resolution [width, height] in pixels;\n"
+      << "# T_cn_cnm1 maps points in cam(n-1)'s frame into cam(n)'s, translation in metres.\n";
+  for (size_t n = 0; n < chain.cameras.size(); ++n) {
+    const CamchainCamera& camera = chain.cameras[n];
+    const CameraIntrinsics& in = camera.intrinsics;
+    out << "cam" << n << ":\n"
+        << "  camera_model: " << in.camera_model << "\n"
+        << "  intrinsics: " << FormatList(in.intrinsics.data(), 4) << "\n"
+        << "  distortion_model: " << in.distortion_model << "\n"
+        << "  distortion_coeffs: " << FormatList(in.distortion_coeffs.data(), 4) << "\n"
+        << "  resolution: [" << in.width << ", " << in.height << "]\n";
+    if (camera.T_cn_cnm1) {
+      const Eigen::Matrix4d m = camera.T_cn_cnm1->ToMatrix();
+      out << "  T_cn_cnm1:\n";
+      for (int r = 0; r < 4; ++r) {
+        const double row[4] = {m(r, 0), m(r, 1), m(r, 2), m(r, 3)};
+        out << "  - " << FormatList(row, 4) << "\n";
+      }
+    }
+  }
+  return out.str();
+}
+
+void WriteCamchainYaml(const std::string& path, const Camchain& chain) {
+  std::string text;
+  try {
+    text = CamchainYamlToString(chain);
+  } catch (const InputError& e) {
+    throw InputError(path, e.field(), "cannot write an invalid camchain: " + e.problem());
+  }
+  WriteFileAtomically(path, text);
+}
+
+}  // namespace rigcal

@@ -1,0 +1,279 @@
+#include "rigcal/io/target_yaml.h"
+
+#include <map>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+#include "yaml_util.h"
+
+namespace rigcal {
+namespace {
+
+using io_internal::FormatDouble;
+using io_internal::JoinKeys;
+using io_internal::LineOf;
+using io_internal::MapEntry;
+
+// A key with its optional second spelling (yac's snake_case).
+struct KeySpec {
+  std::string name;   // Kalibr spelling
+  std::string alias;  // yac spelling, or empty
+  bool required;
+};
+
+const std::vector<KeySpec>& AprilGridKeys() {
+  static const std::vector<KeySpec> keys = {{"target_type", "", true},
+                                            {"tagRows", "tag_rows", true},
+                                            {"tagCols", "tag_cols", true},
+                                            {"tagSize", "tag_size", true},
+                                            {"tagSpacing", "tag_spacing", true},
+                                            {"tagIdOffset", "tag_id_offset", false},
+                                            {"id", "", false}};
+  return keys;
+}
+
+const std::vector<KeySpec>& CheckerboardKeys() {
+  static const std::vector<KeySpec> keys = {
+      {"target_type", "", true},      {"targetRows", "", true},       {"targetCols", "", true},
+      {"rowSpacingMeters", "", true}, {"colSpacingMeters", "", true}, {"id", "", false}};
+  return keys;
+}
+
+std::string AcceptedKeys(const std::vector<KeySpec>& keys) {
+  std::vector<std::string> names;
+  for (const KeySpec& key : keys) {
+    names.push_back(key.alias.empty() ? key.name : key.name + " (or " + key.alias + ")");
+  }
+  return JoinKeys(names);
+}
+
+// The present keys of one target mapping, resolved to their Kalibr names.
+class TargetEntry {
+ public:
+  TargetEntry(const YAML::Node& node, std::string source, std::string prefix)
+      : node_(node), source_(std::move(source)), prefix_(std::move(prefix)) {}
+
+  // Checks the keys against `keys`, rejecting unknown, doubly spelled and
+  // missing ones. `type_name` is used in the messages.
+  void Resolve(const std::vector<MapEntry>& entries, const std::vector<KeySpec>& keys,
+               const std::string& type_name, bool id_required) {
+    for (const MapEntry& entry : entries) {
+      const KeySpec* spec = nullptr;
+      for (const KeySpec& key : keys) {
+        if (entry.key == key.name || (!key.alias.empty() && entry.key == key.alias)) spec = &key;
+      }
+      if (spec == nullptr) {
+        throw InputError(source_, Field(entry.key),
+                         "is not a key of a target_type '" + type_name + "' board" +
+                             LineOf(entry.key_node) + "; accepted keys: " + AcceptedKeys(keys));
+      }
+      const auto it = found_.find(spec->name);
+      if (it != found_.end()) {
+        throw InputError(source_, Field(entry.key),
+                         "and '" + Field(it->second.key) + "' are two spellings of one key" +
+                             LineOf(entry.key_node) + "; give only one of them");
+      }
+      found_[spec->name] = entry;
+    }
+    for (const KeySpec& key : keys) {
+      const bool required = key.required || (key.name == "id" && id_required);
+      if (required && found_.count(key.name) == 0) {
+        throw InputError(source_, Field(key.name),
+                         "is missing from the target_type '" + type_name + "' board" +
+                             LineOf(node_) + "; required keys: " + RequiredKeys(keys, id_required));
+      }
+    }
+  }
+
+  bool Has(const std::string& name) const { return found_.count(name) > 0; }
+  // The key path as the user spelled it, e.g. "targets[1].tag_size".
+  std::string FieldOf(const std::string& name) const {
+    const auto it = found_.find(name);
+    return Field(it == found_.end() ? name : it->second.key);
+  }
+  std::string LineOfKey(const std::string& name) const {
+    const auto it = found_.find(name);
+    return it == found_.end() ? LineOf(node_) : LineOf(it->second.value);
+  }
+  int Int(const std::string& name, const std::string& expected) const {
+    return io_internal::ReadInt(found_.at(name).value, source_, FieldOf(name), expected);
+  }
+  double Double(const std::string& name, const std::string& expected) const {
+    return io_internal::ReadDouble(found_.at(name).value, source_, FieldOf(name), expected);
+  }
+  // Re-throws a parameter Check() failure (field = Kalibr name) with the file,
+  // the user's spelling of the key and its line.
+  [[noreturn]] void Rethrow(const InputError& e) const {
+    std::string problem = e.problem();
+    const size_t semicolon = problem.find(';');
+    problem.insert(semicolon == std::string::npos ? problem.size() : semicolon,
+                   LineOfKey(e.field()));
+    throw InputError(source_, FieldOf(e.field()), problem);
+  }
+
+ private:
+  std::string Field(const std::string& key) const { return prefix_ + key; }
+  static std::string RequiredKeys(const std::vector<KeySpec>& keys, bool id_required) {
+    std::vector<std::string> names;
+    for (const KeySpec& key : keys) {
+      if (key.required || (key.name == "id" && id_required)) names.push_back(key.name);
+    }
+    return JoinKeys(names);
+  }
+
+  YAML::Node node_;
+  std::string source_;
+  std::string prefix_;
+  std::map<std::string, MapEntry> found_;
+};
+
+Board ParseTarget(const YAML::Node& node, const std::string& source, const std::string& field,
+                  bool in_list) {
+  const std::string prefix = field.empty() ? "" : field + ".";
+  const std::vector<MapEntry> entries = io_internal::ReadMapping(
+      node, source, field, "a mapping with target_type and the board's parameters");
+  const YAML::Node* type_node = nullptr;
+  for (const MapEntry& entry : entries) {
+    if (entry.key == "target_type") type_node = &entry.value;
+  }
+  if (type_node == nullptr) {
+    throw InputError(source, prefix + "target_type",
+                     "is missing" + LineOf(node) + "; expected 'aprilgrid' or 'checkerboard'");
+  }
+  const std::string type = io_internal::ReadString(*type_node, source, prefix + "target_type",
+                                                   "'aprilgrid' or 'checkerboard'");
+  TargetEntry target(node, source, prefix);
+  const char* const kIdExpected = "an integer board id >= 0";
+  if (type == "aprilgrid") {
+    target.Resolve(entries, AprilGridKeys(), "aprilgrid", in_list);
+    const char* const kCount = "an integer >= 2";
+    const char* const kPositive = "a positive number";
+    AprilGridParams params;
+    params.tag_rows = target.Int("tagRows", kCount);
+    params.tag_cols = target.Int("tagCols", kCount);
+    params.tag_size = target.Double("tagSize", std::string(kPositive) + " (metres)");
+    params.tag_spacing =
+        target.Double("tagSpacing", std::string(kPositive) + " (ratio of tagSize, e.g. 0.3)");
+    if (target.Has("tagIdOffset")) {
+      params.tag_id_offset = target.Int("tagIdOffset", "an integer tag id >= 0");
+    }
+    const int id = target.Has("id") ? target.Int("id", kIdExpected) : 0;
+    try {
+      return MakeAprilGrid(params, id);
+    } catch (const InputError& e) {
+      target.Rethrow(e);
+    }
+  }
+  if (type == "checkerboard") {
+    target.Resolve(entries, CheckerboardKeys(), "checkerboard", in_list);
+    const char* const kCount = "an integer >= 2";
+    const char* const kPositive = "a positive number (metres)";
+    CheckerboardParams params;
+    params.rows = target.Int("targetRows", kCount);
+    params.cols = target.Int("targetCols", kCount);
+    params.row_spacing = target.Double("rowSpacingMeters", kPositive);
+    params.col_spacing = target.Double("colSpacingMeters", kPositive);
+    const int id = target.Has("id") ? target.Int("id", kIdExpected) : 0;
+    try {
+      return MakeCheckerboard(params, id);
+    } catch (const InputError& e) {
+      target.Rethrow(e);
+    }
+  }
+  throw InputError(source, prefix + "target_type",
+                   "is '" + type + "'" + LineOf(*type_node) +
+                       "; rigcal supports 'aprilgrid' and 'checkerboard'");
+}
+
+void WriteBoard(const Board& board, const std::string& indent, bool with_ids,
+                std::ostringstream& out) {
+  // The first line of a list entry carries the "- " marker, given in `indent`.
+  std::string pad = indent;
+  const auto line = [&](const std::string& text) {
+    out << pad << text << "\n";
+    pad = std::string(indent.size(), ' ');
+  };
+  if (with_ids) line("id: " + std::to_string(board.id()));
+  if (board.IsAprilGrid()) {
+    const AprilGridParams& p = board.aprilgrid();
+    line("target_type: 'aprilgrid'");
+    line("tagCols: " + std::to_string(p.tag_cols));
+    line("tagRows: " + std::to_string(p.tag_rows));
+    line("tagSize: " + FormatDouble(p.tag_size) + "      # metres");
+    line("tagSpacing: " + FormatDouble(p.tag_spacing) + "   # ratio of tagSize");
+    if (with_ids) line("tagIdOffset: " + std::to_string(p.tag_id_offset));
+  } else {
+    const CheckerboardParams& p = board.checkerboard();
+    line("target_type: 'checkerboard'");
+    line("targetCols: " + std::to_string(p.cols));
+    line("targetRows: " + std::to_string(p.rows));
+    line("rowSpacingMeters: " + FormatDouble(p.row_spacing));
+    line("colSpacingMeters: " + FormatDouble(p.col_spacing));
+  }
+}
+
+}  // namespace
+
+TargetSet ParseTargetYaml(const std::string& yaml_text, const std::string& source_name) {
+  const YAML::Node root = io_internal::LoadYaml(yaml_text, source_name);
+  const std::vector<MapEntry> entries = io_internal::ReadMapping(
+      root, source_name, "",
+      "a mapping with target_type (one board) or targets (a list of boards)");
+  const MapEntry* targets = nullptr;
+  for (const MapEntry& entry : entries) {
+    if (entry.key == "targets") targets = &entry;
+  }
+  if (targets == nullptr) return TargetSet({ParseTarget(root, source_name, "", false)});
+
+  for (const MapEntry& entry : entries) {
+    if (entry.key != "targets") {
+      throw InputError(source_name, entry.key,
+                       "is not allowed next to 'targets'" + LineOf(entry.key_node) +
+                           "; put each board's keys inside its entry of the targets list");
+    }
+  }
+  if (!targets->value.IsSequence() || targets->value.size() == 0) {
+    throw InputError(source_name, "targets",
+                     "is not a non-empty list" + LineOf(targets->value) +
+                         "; expected a list of boards, each with id and target_type");
+  }
+  std::vector<Board> boards;
+  for (size_t i = 0; i < targets->value.size(); ++i) {
+    boards.push_back(
+        ParseTarget(targets->value[i], source_name, "targets[" + std::to_string(i) + "]", true));
+  }
+  try {
+    return TargetSet(std::move(boards));
+  } catch (const InputError& e) {
+    throw InputError(source_name, e.field(), e.problem());
+  }
+}
+
+TargetSet ReadTargetYaml(const std::string& path) {
+  return ParseTargetYaml(ReadFileToString(path), path);
+}
+
+std::string TargetYamlToString(const TargetSet& targets) {
+  RIGCAL_CHECK(!targets.empty()) << "no boards to write";
+  std::ostringstream out;
+  out << "# Calibration target(s), Kalibr target.yaml format (written by rigcal).\n";
+  const Board& first = targets.board(0);
+  const bool plain = targets.NumBoards() == 1 && first.id() == 0 &&
+                     (!first.IsAprilGrid() || first.FirstTagId() == 0);
+  if (plain) {
+    WriteBoard(first, "", false, out);
+  } else {
+    out << "targets:\n";
+    for (const Board& board : targets.boards()) WriteBoard(board, "  - ", true, out);
+  }
+  return out.str();
+}
+
+void WriteTargetYaml(const std::string& path, const TargetSet& targets) {
+  WriteFileAtomically(path, TargetYamlToString(targets));
+}
+
+}  // namespace rigcal

@@ -1,0 +1,71 @@
+// rigcal command-line entry point: maps subcommand names to the Run*
+// functions of the cli library, nothing else.
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "rigcal/cli/command.h"
+#include "rigcal/cli/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  rigcal::cli::CommandFn fn;  // empty: planned, not available in this build
+};
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"inspect", "list a dataset's cameras, frames and target; report missing frames",
+       rigcal::cli::RunInspect},
+      {"board", "print a target.yaml's boards and their corner coordinates", rigcal::cli::RunBoard},
+      {"calibrate", "calibrate a camera rig from a dataset folder (Models A, B, C compared)", {}},
+      {"detect", "detect AprilGrid / AprilTag / checkerboard corners in a dataset", {}},
+      {"render", "render a synthetic dataset with ground truth from a scene file", {}},
+      {"simulate", "Monte Carlo of the paper's three models (its Fig. 4)", {}},
+      {"bench", "speed and accuracy benchmarks against peer tools", {}},
+  };
+  return commands;
+}
+
+void PrintUsage(std::ostream& out) {
+  out << "rigcal: calibrate camera rigs (stereo and non-overlapping) from image folders\n\n"
+         "Usage: rigcal <command> [options]     (rigcal <command> --help for details)\n\n"
+         "Commands:\n";
+  for (const auto& c : Commands()) {
+    out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary
+        << (c.fn ? "" : "  [planned]") << "\n";
+  }
+  out << "\nExit status: 0 ok, 2 bad usage or unusable input, 3 extrinsics not determinable "
+         "from the data, 1 internal error.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(std::cerr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(std::cout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::cout << "rigcal " << RIGCAL_VERSION << "\n";
+    return 0;
+  }
+  for (const auto& c : Commands()) {
+    if (name != c.name) continue;
+    if (!c.fn) {
+      std::cerr << "rigcal: '" << name << "' is planned but not available in this build\n";
+      return 2;
+    }
+    return rigcal::cli::RunGuarded(name, c.fn, argc - 1, argv + 1);
+  }
+  std::cerr << "rigcal: unknown command '" << name << "'; run 'rigcal --help' for the list\n";
+  return 2;
+}
