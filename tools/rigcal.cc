@@ -7,6 +7,7 @@
 
 #include "rigcal/cli/command.h"
 #include "rigcal/cli/commands.h"
+#include "rigcal/cli/render_command.h"
 
 namespace {
 
@@ -23,7 +24,8 @@ const std::vector<Command>& Commands() {
       {"board", "print a target.yaml's boards and their corner coordinates", rigcal::cli::RunBoard},
       {"calibrate", "calibrate a camera rig from a dataset folder (Models A, B, C compared)", {}},
       {"detect", "detect AprilGrid / AprilTag / checkerboard corners in a dataset", {}},
-      {"render", "render a synthetic dataset with ground truth from a scene file", {}},
+      {"render", "render a synthetic dataset with ground truth from a scene file",
+       rigcal::cli::RunRender},
       {"simulate", "Monte Carlo of the paper's three models (its Fig. 4)", {}},
       {"bench", "speed and accuracy benchmarks against peer tools", {}},
   };

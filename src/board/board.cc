@@ -60,6 +60,12 @@ void AprilGridParams::Check() const {
   CheckCount(tag_cols, "tagCols", "number of tag columns", kNumTag36h11Codes);
   CheckPositive(tag_size, "tagSize", "edge of a tag's black square in metres");
   CheckPositive(tag_spacing, "tagSpacing", "gap between tags as a ratio of tagSize, e.g. 0.3");
+  if (tag_border_bits != 1 && tag_border_bits != 2) {
+    throw InputError("", "tagBorderBits",
+                     "is " + std::to_string(tag_border_bits) +
+                         "; expected 2 (Kalibr's printed AprilGrid) or 1 (standard AprilTag "
+                         "border, no corner squares)");
+  }
   if (tag_id_offset < 0) {
     throw InputError("", "tagIdOffset",
                      "is " + std::to_string(tag_id_offset) + "; expected a tag id >= 0");
@@ -199,7 +205,8 @@ std::string Board::Description() const {
   if (IsAprilGrid()) {
     out << "aprilgrid " << aprilgrid_.tag_rows << "x" << aprilgrid_.tag_cols
         << " tags (tagRows x tagCols), tagSize " << aprilgrid_.tag_size << " m, tagSpacing "
-        << aprilgrid_.tag_spacing << ", tag ids " << FirstTagId() << ".." << LastTagId();
+        << aprilgrid_.tag_spacing << ", tag ids " << FirstTagId() << ".." << LastTagId()
+        << (aprilgrid_.tag_border_bits == 1 ? ", 1-bit tag border" : "");
   } else {
     out << "checkerboard " << checkerboard_.rows << "x" << checkerboard_.cols
         << " inner corners (targetRows x targetCols), spacing " << checkerboard_.row_spacing

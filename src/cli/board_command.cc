@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rigcal/cli/command.h"
+
 #include "rigcal/cli/commands.h"
 #include "rigcal/io/target_yaml.h"
 
@@ -17,7 +19,7 @@ int RunBoard(int argc, char** argv) {
   app.add_option("TARGET", target_path, "target.yaml (Kalibr format, or a targets: list)")
       ->required();
   app.add_flag("--corners", print_corners, "list every corner id with its board coordinates");
-  app.parse(argc, argv);
+  ParseArgs(app, argc, argv);
 
   const TargetSet targets = ReadTargetYaml(target_path);
   for (const Board& board : targets.boards()) {

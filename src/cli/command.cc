@@ -8,6 +8,18 @@
 
 namespace rigcal::cli {
 
+void ParseArgs(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    throw;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    throw;
+  }
+}
+
 int RunGuarded(const std::string& command_name, const CommandFn& fn, int argc, char** argv) {
   const std::string prefix = "rigcal " + command_name + ": ";
   try {

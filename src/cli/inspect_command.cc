@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rigcal/cli/command.h"
+
 #include "rigcal/cli/commands.h"
 #include "rigcal/io/dataset.h"
 #include "rigcal/io/target_yaml.h"
@@ -17,7 +19,7 @@ int RunInspect(int argc, char** argv) {
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)")
       ->required();
   app.add_option("--target", target_path, "target.yaml (default: DATASET/target.yaml)");
-  app.parse(argc, argv);
+  ParseArgs(app, argc, argv);
 
   const Dataset dataset = DiscoverDataset(dataset_dir);
   std::cout << dataset.Summary();

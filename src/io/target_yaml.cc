@@ -31,6 +31,7 @@ const std::vector<KeySpec>& AprilGridKeys() {
                                             {"tagSize", "tag_size", true},
                                             {"tagSpacing", "tag_spacing", true},
                                             {"tagIdOffset", "tag_id_offset", false},
+                                            {"tagBorderBits", "", false},
                                             {"id", "", false}};
   return keys;
 }
@@ -160,6 +161,9 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
     if (target.Has("tagIdOffset")) {
       params.tag_id_offset = target.Int("tagIdOffset", "an integer tag id >= 0");
     }
+    if (target.Has("tagBorderBits")) {
+      params.tag_border_bits = target.Int("tagBorderBits", "1 or 2");
+    }
     const int id = target.Has("id") ? target.Int("id", kIdExpected) : 0;
     try {
       return MakeAprilGrid(params, id);
@@ -205,6 +209,9 @@ void WriteBoard(const Board& board, const std::string& indent, bool with_ids,
     line("tagSize: " + FormatDouble(p.tag_size) + "      # metres");
     line("tagSpacing: " + FormatDouble(p.tag_spacing) + "   # ratio of tagSize");
     if (with_ids) line("tagIdOffset: " + std::to_string(p.tag_id_offset));
+    if (p.tag_border_bits != 2) {
+      line("tagBorderBits: " + std::to_string(p.tag_border_bits) + "   # rigcal: 1-bit tag border");
+    }
   } else {
     const CheckerboardParams& p = board.checkerboard();
     line("target_type: 'checkerboard'");

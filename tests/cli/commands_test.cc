@@ -90,6 +90,7 @@ TEST(Commands, UnknownOptionIsUsageErrorExit2) {
 TEST(Commands, HelpIsExit0) {
   const Outcome o = RunCommand("board", RunBoard, {"--help"});
   EXPECT_EQ(o.status, 0);
+  EXPECT_NE(o.out.find("--corners"), std::string::npos) << o.out;
 }
 
 TEST(CamchainBridge, ToCameraAndBack) {

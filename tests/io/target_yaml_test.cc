@@ -270,3 +270,20 @@ TEST_F(TargetYamlTest, MissingFileIsAnInputError) {
 
 }  // namespace
 }  // namespace rigcal
+
+namespace rigcal {
+namespace {
+
+TEST_F(TargetYamlTest, TagBorderBitsDefaultsToKalibrAndRoundTrips) {
+  EXPECT_EQ(ReadTargetYaml(Write("k.yaml", kKalibrAprilGrid)).board(0).aprilgrid().tag_border_bits,
+            2);
+  const std::string one = std::string(kKalibrAprilGrid) + "tagBorderBits: 1\n";
+  const TargetSet set = ReadTargetYaml(Write("one.yaml", one));
+  EXPECT_EQ(set.board(0).aprilgrid().tag_border_bits, 1);
+  EXPECT_EQ(ParseTargetYaml(TargetYamlToString(set), "mem").board(0).aprilgrid().tag_border_bits,
+            1);
+  ExpectError(std::string(kKalibrAprilGrid) + "tagBorderBits: 3\n", "tagBorderBits", "expected 2");
+}
+
+}  // namespace
+}  // namespace rigcal

@@ -41,6 +41,12 @@ struct AprilGridParams {
   double tag_size = 0.088;   // edge of a tag's black border square, metres, > 0
   double tag_spacing = 0.3;  // gap between tags as a ratio of tag_size, > 0
   int tag_id_offset = 0;     // id of tag 0 (Kalibr-extension tagIdOffset), >= 0
+  // Width of the black border around each tag's code, in code bits (rigcal
+  // extension tagBorderBits): 2 is Kalibr's printed AprilGrid (with black
+  // squares between the tags' corners), 1 the standard AprilTag 3 layout
+  // (no corner squares). Only the printed pattern differs; the corner
+  // geometry is the same.
+  int tag_border_bits = 2;
 
   // Throws InputError (empty file; field = the Kalibr key, e.g. "tagSize")
   // naming the value and the broken constraint: rows/cols < 2, size or

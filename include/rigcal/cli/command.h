@@ -10,7 +10,13 @@
 #include <functional>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 namespace rigcal::cli {
+
+// app.parse(argc, argv), printing the help text to stdout for --help before
+// rethrowing (RunGuarded then returns 0). Every Run* parses through this.
+void ParseArgs(CLI::App& app, int argc, char** argv);
 
 using CommandFn = std::function<int(int argc, char** argv)>;
 

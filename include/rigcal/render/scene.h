@@ -1,0 +1,94 @@
+// Render scenes: the rig's cameras, the boards and their poses, the rig
+// trajectory and the image effects, read from a scene YAML file:
+//
+//   seed: 7                        # optional (default 1): background, trajectory, noise
+//   camchain: camchain.yaml        # path relative to the scene file, or the
+//                                  #   camchain.yaml content inline (cam0: ..., cam1: ...);
+//                                  #   every camera n >= 1 needs T_cn_cnm1. Rig frame = cam0.
+//   target: target.yaml            # path relative to the scene file, or the
+//                                  #   target.yaml content inline (CONVENTIONS.md)
+//   boards:                        # one entry per board of the target, by board id
+//     - id: 0
+//       T_world_board: {rotation: [rx, ry, rz], translation: [x, y, z]}
+//                                  # rotation vector (axis * angle, radians), metres
+//       flavour: kalibr            # optional, AprilGrids: kalibr (2-bit border, corner
+//                                  #   squares) or apriltag (1-bit border, none)
+//       margin: 0.044              # optional white margin around the pattern, metres
+//   trajectory:
+//     type: listed                 # poses from a CSV (trajectory.h), path relative to the scene:
+//     poses: poses.csv
+//     # or
+//     type: sweep                  # generated, see SweepOptions for the meaning of each key
+//     num_frames: 20
+//     start_time_ns: 1600000000000000000
+//     frame_period_ns: 50000000
+//     T_world_rig: {rotation: [0, 0, 0], translation: [0, 0, 0]}
+//     pivot: [0, 0, 1.0]
+//     max_tilt: 0.5                # radians
+//     max_roll: 0.4                # radians
+//     translation_jitter: [0.1, 0.1, 0.2]
+//     rotation_step: [0.35, 1.05]  # optional [min, max] between consecutive frames, radians
+//     min_visible_fraction: 0.5
+//     max_attempts_per_frame: 20000
+//   image:                         # optional, ImageEffects (renderer.h)
+//     blur_sigma: 0.6              # pixels
+//     noise_sigma: 2.0             # grey levels
+//     vignetting: 0.3
+//     exposure: 1.0
+//
+// Parsing is strict: every problem (YAML syntax, unknown or missing keys,
+// wrong types, invalid values, unreadable referenced files, boards missing
+// from or unknown to the target) throws one InputError naming the scene
+// file (or the referenced file) and the key, e.g. "trajectory.max_tilt".
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rigcal/board/board.h"
+#include "rigcal/camera/camera.h"
+#include "rigcal/geometry/rigid3.h"
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/render/board_texture.h"
+#include "rigcal/render/renderer.h"
+#include "rigcal/render/trajectory.h"
+
+namespace rigcal {
+
+struct SceneBoard {
+  Board board;                  // from the target
+  BoardTextureOptions texture;  // flavour, margin
+  Rigid3 T_world_board;         // maps board points into the world
+};
+
+enum class TrajectoryType { kListed, kSweep };
+
+struct Scene {
+  std::string source;   // the scene file (for messages)
+  uint64_t seed = 1;
+  Camchain camchain;    // as read; written to groundtruth/camchain.yaml
+  std::vector<Camera> cameras;
+  std::vector<Rigid3> T_cam_rig;  // T_cam_rig[0] = identity (rig = cam0)
+  TargetSet targets;
+  std::vector<SceneBoard> boards;  // same order as targets.boards()
+  TrajectoryType trajectory_type = TrajectoryType::kSweep;
+  Trajectory listed;     // kListed: the poses read from the CSV
+  SweepOptions sweep;    // kSweep
+  ImageEffects image;
+};
+
+// Reads and validates a scene file (format above); relative paths in it are
+// resolved against the file's folder.
+Scene ReadSceneYaml(const std::string& path);
+// Same from text; `source_name` names the file in errors and `base_dir`
+// resolves relative paths.
+Scene ParseSceneYaml(const std::string& yaml_text, const std::string& source_name,
+                     const std::string& base_dir);
+
+// The scene's trajectory: the listed poses, or the generated sweep (uses the
+// cameras and boards for its visibility constraint). Throws InputError
+// (field "trajectory") when the sweep finds no admissible pose for a frame.
+Trajectory MakeTrajectory(const Scene& scene);
+
+}  // namespace rigcal

@@ -1,0 +1,220 @@
+#include "rigcal/render/board_texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+struct Rect {
+  double x0, y0, x1, y1;
+  float albedo;
+};
+
+// Sorted, de-duplicated breaks; values closer than `tolerance` merge, and an
+// exact value from `exact` (the board's corner coordinates) wins the merge so
+// that corners lie exactly on cell edges.
+std::vector<double> MakeBreaks(std::vector<double> values, const std::vector<double>& exact,
+                               double tolerance) {
+  std::sort(values.begin(), values.end());
+  std::vector<double> breaks;
+  for (double v : values) {
+    if (breaks.empty() || v - breaks.back() > tolerance) breaks.push_back(v);
+  }
+  for (double e : exact) {
+    auto it = std::lower_bound(breaks.begin(), breaks.end(), e - tolerance);
+    if (it != breaks.end() && std::abs(*it - e) <= tolerance) *it = e;
+  }
+  return breaks;
+}
+
+// Edge k of n equal steps from a to b, exactly a and b at the ends.
+double Lerp(double a, double b, int k, int n) {
+  if (k == 0) return a;
+  if (k == n) return b;
+  return a + (b - a) * static_cast<double>(k) / static_cast<double>(n);
+}
+
+void AddAprilGridRects(const Board& board, const BoardTextureOptions& options,
+                       std::vector<Rect>* rects, double* pattern_lo_x, double* pattern_lo_y,
+                       double* pattern_hi_x, double* pattern_hi_y) {
+  const AprilGridParams& p = board.aprilgrid();
+  const bool kalibr = options.flavour == BoardFlavour::kKalibr;
+  const int border_bits = kalibr ? 2 : 1;
+  const int n = 6 + 2 * border_bits;  // bits across the black square
+  const double gap = p.tag_spacing * p.tag_size;
+  *pattern_lo_x = *pattern_lo_y = kalibr ? -gap : 0.0;
+  const Eigen::Vector2d size = board.Size();
+  *pattern_hi_x = size.x() + (kalibr ? gap : 0.0);
+  *pattern_hi_y = size.y() + (kalibr ? gap : 0.0);
+  for (int tag_id = board.FirstTagId(); tag_id <= board.LastTagId(); ++tag_id) {
+    const std::array<int, 4> ids = board.TagCornerIds(tag_id);
+    const double x0 = board.CornerPoint(ids[0]).x(), y0 = board.CornerPoint(ids[0]).y();
+    const double x1 = board.CornerPoint(ids[2]).x(), y1 = board.CornerPoint(ids[2]).y();
+    rects->push_back({x0, y0, x1, y1, options.black_albedo});
+    const std::vector<bool> bits = Tag36h11Bits(tag_id);
+    for (int row = 0; row < 6; ++row) {
+      for (int col = 0; col < 6; ++col) {
+        if (!bits[row * 6 + col]) continue;
+        // Row 0 is the top of the upright tag: largest board y.
+        const int kx = border_bits + col;
+        const int ky = n - border_bits - row - 1;
+        rects->push_back({Lerp(x0, x1, kx, n), Lerp(y0, y1, ky, n), Lerp(x0, x1, kx + 1, n),
+                          Lerp(y0, y1, ky + 1, n), options.white_albedo});
+      }
+    }
+    if (kalibr) {
+      const double xs[2] = {x0 - gap, x1};
+      const double ys[2] = {y0 - gap, y1};
+      for (double cx : xs) {
+        for (double cy : ys) rects->push_back({cx, cy, cx + gap, cy + gap, options.black_albedo});
+      }
+    }
+  }
+}
+
+void AddCheckerboardRects(const Board& board, const BoardTextureOptions& options,
+                          std::vector<Rect>* rects, double* pattern_lo_x, double* pattern_lo_y,
+                          double* pattern_hi_x, double* pattern_hi_y) {
+  const CheckerboardParams& p = board.checkerboard();
+  // Square (i, j), i = -1..cols-1, j = -1..rows-1, spans
+  // [i*cs, (i+1)*cs] x [j*rs, (j+1)*rs]; black when i + j is even.
+  auto edge_x = [&](int i) {
+    if (i >= 0 && i < p.cols) return board.CornerPoint(board.CheckerboardCornerId(0, i)).x();
+    return i * p.col_spacing;
+  };
+  auto edge_y = [&](int j) {
+    if (j >= 0 && j < p.rows) return board.CornerPoint(board.CheckerboardCornerId(j, 0)).y();
+    return j * p.row_spacing;
+  };
+  *pattern_lo_x = edge_x(-1);
+  *pattern_lo_y = edge_y(-1);
+  *pattern_hi_x = edge_x(p.cols);
+  *pattern_hi_y = edge_y(p.rows);
+  for (int j = -1; j < p.rows; ++j) {
+    for (int i = -1; i < p.cols; ++i) {
+      if ((i + j) % 2 != 0) continue;
+      rects->push_back({edge_x(i), edge_y(j), edge_x(i + 1), edge_y(j + 1), options.black_albedo});
+    }
+  }
+}
+
+}  // namespace
+
+const char* BoardFlavourName(BoardFlavour flavour) {
+  return flavour == BoardFlavour::kKalibr ? "kalibr" : "apriltag";
+}
+
+std::vector<bool> Tag36h11Bits(int tag_id) {
+  RIGCAL_CHECK(tag_id >= 0 && tag_id < kNumTag36h11Codes) << "tag id " << tag_id;
+  struct Family {
+    apriltag_family_t* family = tag36h11_create();
+    ~Family() { tag36h11_destroy(family); }
+  };
+  static const Family family;  // read-only after construction (thread-safe init)
+  const apriltag_family_t* f = family.family;
+  RIGCAL_CHECK_EQ(f->nbits, 36u);
+  RIGCAL_CHECK_EQ(f->width_at_border, 8);
+  std::vector<bool> bits(36, false);
+  const uint64_t code = f->codes[tag_id];
+  // As apriltag_to_image(): bit i (most significant first) sits at
+  // (bit_x[i], bit_y[i]) of the 8x8 black square, border at 0 and 7.
+  for (uint32_t i = 0; i < f->nbits; ++i) {
+    if (code & (uint64_t{1} << (f->nbits - i - 1))) {
+      const int col = static_cast<int>(f->bit_x[i]) - 1;
+      const int row = static_cast<int>(f->bit_y[i]) - 1;
+      RIGCAL_CHECK(col >= 0 && col < 6 && row >= 0 && row < 6);
+      bits[row * 6 + col] = true;
+    }
+  }
+  return bits;
+}
+
+int BoardTexture::CellX(double x) const {
+  const auto it = std::upper_bound(x_breaks.begin(), x_breaks.end(), x);
+  const int i = static_cast<int>(it - x_breaks.begin()) - 1;
+  return std::clamp(i, 0, NumCellsX() - 1);
+}
+
+int BoardTexture::CellY(double y) const {
+  const auto it = std::upper_bound(y_breaks.begin(), y_breaks.end(), y);
+  const int i = static_cast<int>(it - y_breaks.begin()) - 1;
+  return std::clamp(i, 0, NumCellsY() - 1);
+}
+
+float BoardTexture::AlbedoAt(double x, double y) const {
+  if (!Contains(x, y)) return -1.0f;
+  return albedo[static_cast<size_t>(CellY(y)) * NumCellsX() + CellX(x)];
+}
+
+void BoardTextureOptions::Check() const {
+  if (!std::isfinite(margin)) throw InputError("", "margin", "must be a finite number of metres");
+  auto check_albedo = [](float v, const char* field) {
+    if (!(v >= 0.0f && v <= 1.0f)) {
+      throw InputError("", field, "is " + std::to_string(v) + "; expected an albedo in [0, 1]");
+    }
+  };
+  check_albedo(black_albedo, "black_albedo");
+  check_albedo(white_albedo, "white_albedo");
+}
+
+BoardTexture MakeBoardTexture(const Board& board, const BoardTextureOptions& options) {
+  options.Check();
+  std::vector<Rect> rects;
+  double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
+  double margin = options.margin;
+  if (board.IsAprilGrid()) {
+    AddAprilGridRects(board, options, &rects, &lo_x, &lo_y, &hi_x, &hi_y);
+    if (margin < 0) margin = 0.5 * board.aprilgrid().tag_size;
+  } else {
+    AddCheckerboardRects(board, options, &rects, &lo_x, &lo_y, &hi_x, &hi_y);
+    if (margin < 0) {
+      margin = std::max(board.checkerboard().col_spacing, board.checkerboard().row_spacing);
+    }
+  }
+  const double sheet[4] = {lo_x - margin, lo_y - margin, hi_x + margin, hi_y + margin};
+  std::vector<double> xs = {sheet[0], sheet[2]}, ys = {sheet[1], sheet[3]};
+  for (const Rect& r : rects) {
+    xs.push_back(r.x0);
+    xs.push_back(r.x1);
+    ys.push_back(r.y0);
+    ys.push_back(r.y1);
+  }
+  std::vector<double> exact_x, exact_y;
+  for (const auto& [id, point] : board.corners()) {
+    exact_x.push_back(point.x());
+    exact_y.push_back(point.y());
+  }
+  const double tolerance = 1e-12 * std::max(1.0, std::max(hi_x - lo_x, hi_y - lo_y));
+  BoardTexture texture;
+  texture.x_breaks = MakeBreaks(xs, exact_x, tolerance);
+  texture.y_breaks = MakeBreaks(ys, exact_y, tolerance);
+  const int nx = texture.NumCellsX(), ny = texture.NumCellsY();
+  texture.albedo.assign(static_cast<size_t>(nx) * ny, options.white_albedo);
+  // Paint in order; a cell takes the albedo of the last rectangle holding its centre.
+  auto first_cell = [&](const std::vector<double>& breaks, double v) {
+    return static_cast<int>(std::lower_bound(breaks.begin(), breaks.end(), v - tolerance) -
+                            breaks.begin());
+  };
+  for (const Rect& r : rects) {
+    const int ix0 = first_cell(texture.x_breaks, r.x0);
+    const int iy0 = first_cell(texture.y_breaks, r.y0);
+    for (int iy = iy0; iy < ny; ++iy) {
+      const double cy = 0.5 * (texture.y_breaks[iy] + texture.y_breaks[iy + 1]);
+      if (cy > r.y1) break;
+      for (int ix = ix0; ix < nx; ++ix) {
+        const double cx = 0.5 * (texture.x_breaks[ix] + texture.x_breaks[ix + 1]);
+        if (cx > r.x1) break;
+        texture.albedo[static_cast<size_t>(iy) * nx + ix] = r.albedo;
+      }
+    }
+  }
+  return texture;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,338 @@
+#include "rigcal/render/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <filesystem>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rigcal/geometry/rotation.h"
+#include "rigcal/io/target_yaml.h"
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+std::string LineOf(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.line >= 0 ? " (line " + std::to_string(mark.line + 1) + ")" : "";
+}
+
+std::string Join(const std::vector<std::string>& keys) {
+  std::string out;
+  for (const auto& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+// Strict reader of one YAML mapping: every key must be in `allowed`.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, const std::string& source, const std::string& path,
+            const std::vector<std::string>& allowed)
+      : source_(source), path_(path) {
+    if (!node.IsMap()) {
+      throw InputError(source, path.empty() ? "(top level)" : path,
+                       "expected a mapping with keys " + Join(allowed) + LineOf(node));
+    }
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      const std::string key = entry.first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        throw InputError(source, Field(key),
+                         "unknown key" + LineOf(entry.first) + "; accepted keys: " + Join(allowed));
+      }
+      if (!seen.insert(key).second) {
+        throw InputError(source, Field(key), "duplicate key" + LineOf(entry.first));
+      }
+      entries_[key] = entry.second;
+    }
+  }
+
+  std::string Field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool Has(const std::string& key) const { return entries_.count(key) > 0; }
+  YAML::Node Get(const std::string& key) const {
+    auto it = entries_.find(key);
+    if (it == entries_.end()) throw InputError(source_, Field(key), "missing key");
+    return it->second;
+  }
+
+  double Double(const std::string& key, double fallback, bool required = false) const {
+    if (!Has(key)) {
+      if (required) Get(key);
+      return fallback;
+    }
+    return ToDouble(Get(key), Field(key));
+  }
+  int64_t Int(const std::string& key, int64_t fallback, bool required = false) const {
+    if (!Has(key)) {
+      if (required) Get(key);
+      return fallback;
+    }
+    const YAML::Node node = Get(key);
+    if (!node.IsScalar()) throw InputError(source_, Field(key), "expected an integer" + LineOf(node));
+    try {
+      size_t used = 0;
+      const long long value = std::stoll(node.Scalar(), &used);
+      if (used != node.Scalar().size()) throw std::invalid_argument("");
+      return value;
+    } catch (const std::exception&) {
+      throw InputError(source_, Field(key), "is '" + node.Scalar() + "'; expected an integer" + LineOf(node));
+    }
+  }
+  std::string String(const std::string& key) const {
+    const YAML::Node node = Get(key);
+    if (!node.IsScalar()) throw InputError(source_, Field(key), "expected a text value" + LineOf(node));
+    return node.Scalar();
+  }
+  std::vector<double> List(const std::string& key, size_t size) const {
+    const YAML::Node node = Get(key);
+    if (!node.IsSequence() || node.size() != size) {
+      throw InputError(source_, Field(key),
+                       "expected a list of " + std::to_string(size) + " numbers" + LineOf(node));
+    }
+    std::vector<double> values;
+    for (size_t i = 0; i < size; ++i) {
+      values.push_back(ToDouble(node[i], Field(key) + "[" + std::to_string(i) + "]"));
+    }
+    return values;
+  }
+  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
+    if (!Has(key)) return fallback;
+    const std::vector<double> v = List(key, 3);
+    return Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+
+  double ToDouble(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) throw InputError(source_, field, "expected a number" + LineOf(node));
+    try {
+      size_t used = 0;
+      const double value = std::stod(node.Scalar(), &used);
+      if (used != node.Scalar().size() || !std::isfinite(value)) throw std::invalid_argument("");
+      return value;
+    } catch (const std::exception&) {
+      throw InputError(source_, field, "is '" + node.Scalar() + "'; expected a finite number" + LineOf(node));
+    }
+  }
+
+ private:
+  std::string source_;
+  std::string path_;
+  std::map<std::string, YAML::Node> entries_;
+};
+
+// Rethrows an InputError with `file` (and a field prefix) when it has none.
+template <typename Fn>
+auto WithContext(const std::string& file, const std::string& prefix, Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    const std::string field = e.field().empty() ? prefix
+                              : prefix.empty()  ? e.field()
+                                                : prefix + "." + e.field();
+    throw InputError(file, field, e.problem());
+  }
+}
+
+Rigid3 ReadPose(const YAML::Node& node, const std::string& source, const std::string& field) {
+  MapReader pose(node, source, field, {"rotation", "translation"});
+  const std::vector<double> r = pose.List("rotation", 3);
+  const std::vector<double> t = pose.List("translation", 3);
+  return Rigid3(ExpSO3(Eigen::Vector3d(r[0], r[1], r[2])), Eigen::Vector3d(t[0], t[1], t[2]));
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || base_dir.empty()) return p.string();
+  return (std::filesystem::path(base_dir) / p).string();
+}
+
+void ReadCameras(const MapReader& top, const std::string& source, const std::string& base_dir,
+                 Scene* scene) {
+  const YAML::Node node = top.Get("camchain");
+  std::string file = source;
+  if (node.IsScalar()) {
+    file = Resolve(base_dir, node.Scalar());
+    scene->camchain = ReadCamchainYaml(file);
+  } else {
+    YAML::Emitter emitter;
+    emitter << node;
+    scene->camchain = WithContext(source, "camchain",
+                                  [&] { return ParseCamchainYaml(emitter.c_str(), source); });
+  }
+  Rigid3 T_cam_rig;
+  for (size_t n = 0; n < scene->camchain.cameras.size(); ++n) {
+    const CamchainCamera& cc = scene->camchain.cameras[n];
+    const std::string cam = "cam" + std::to_string(n);
+    Camera camera;
+    camera.model_id = WithContext(file, cam, [&] {
+      return ParseKalibrCameraModel(cc.intrinsics.camera_model, cc.intrinsics.distortion_model, file);
+    });
+    camera.width = cc.intrinsics.width;
+    camera.height = cc.intrinsics.height;
+    camera.params.assign(cc.intrinsics.intrinsics.begin(), cc.intrinsics.intrinsics.end());
+    camera.params.insert(camera.params.end(), cc.intrinsics.distortion_coeffs.begin(),
+                         cc.intrinsics.distortion_coeffs.end());
+    WithContext(file, cam, [&] { camera.Check(file); return 0; });
+    if (n > 0) {
+      if (!cc.T_cn_cnm1) {
+        throw InputError(file, cam + ".T_cn_cnm1",
+                         "missing; rendering needs every camera's pose on the rig");
+      }
+      T_cam_rig = *cc.T_cn_cnm1 * T_cam_rig;
+    }
+    scene->cameras.push_back(camera);
+    scene->T_cam_rig.push_back(T_cam_rig);
+  }
+}
+
+void ReadTargets(const MapReader& top, const std::string& source, const std::string& base_dir,
+                 Scene* scene) {
+  const YAML::Node node = top.Get("target");
+  if (node.IsScalar()) {
+    scene->targets = ReadTargetYaml(Resolve(base_dir, node.Scalar()));
+  } else {
+    YAML::Emitter emitter;
+    emitter << node;
+    scene->targets =
+        WithContext(source, "target", [&] { return ParseTargetYaml(emitter.c_str(), source); });
+  }
+  const YAML::Node boards = top.Get("boards");
+  if (!boards.IsSequence()) {
+    throw InputError(source, "boards", "expected a list with one entry per board" + LineOf(boards));
+  }
+  std::map<int, SceneBoard> by_id;
+  for (size_t i = 0; i < boards.size(); ++i) {
+    const std::string field = "boards[" + std::to_string(i) + "]";
+    MapReader entry(boards[i], source, field, {"id", "T_world_board", "flavour", "margin"});
+    const int id = static_cast<int>(entry.Int("id", 0, true));
+    const Board* board = scene->targets.FindBoardById(id);
+    if (!board) {
+      throw InputError(source, field + ".id",
+                       "is " + std::to_string(id) + "; the target has no board with this id");
+    }
+    if (by_id.count(id)) throw InputError(source, field + ".id", "board " + std::to_string(id) + " given twice");
+    SceneBoard sb{*board, {}, ReadPose(entry.Get("T_world_board"), source, field + ".T_world_board")};
+    if (entry.Has("flavour")) {
+      const std::string flavour = entry.String("flavour");
+      if (flavour == "kalibr") {
+        sb.texture.flavour = BoardFlavour::kKalibr;
+      } else if (flavour == "apriltag") {
+        sb.texture.flavour = BoardFlavour::kAprilTag;
+      } else {
+        throw InputError(source, field + ".flavour",
+                         "is '" + flavour + "'; expected kalibr or apriltag");
+      }
+      if (!board->IsAprilGrid()) {
+        throw InputError(source, field + ".flavour", "applies to AprilGrids only");
+      }
+    }
+    sb.texture.margin = entry.Double("margin", -1.0);
+    if (entry.Has("margin") && sb.texture.margin < 0.0) {
+      throw InputError(source, field + ".margin", "expected a margin >= 0 metres");
+    }
+    by_id.emplace(id, sb);
+  }
+  for (const Board& board : scene->targets.boards()) {
+    auto it = by_id.find(board.id());
+    if (it == by_id.end()) {
+      throw InputError(source, "boards",
+                       "board " + std::to_string(board.id()) + " of the target has no entry (pose)");
+    }
+    scene->boards.push_back(it->second);
+  }
+}
+
+void ReadTrajectory(const MapReader& top, const std::string& source, const std::string& base_dir,
+                    Scene* scene) {
+  const YAML::Node node = top.Get("trajectory");
+  if (!node.IsMap() || !node["type"]) {
+    throw InputError(source, "trajectory.type", "missing; expected listed or sweep" + LineOf(node));
+  }
+  const std::string type = node["type"].IsScalar() ? node["type"].Scalar() : "";
+  if (type == "listed") {
+    MapReader t(node, source, "trajectory", {"type", "poses"});
+    scene->trajectory_type = TrajectoryType::kListed;
+    scene->listed = ReadPosesCsv(Resolve(base_dir, t.String("poses")));
+    return;
+  }
+  if (type != "sweep") {
+    throw InputError(source, "trajectory.type", "is '" + type + "'; expected listed or sweep");
+  }
+  MapReader t(node, source, "trajectory",
+              {"type", "num_frames", "start_time_ns", "frame_period_ns", "T_world_rig", "pivot",
+               "max_tilt", "max_roll", "translation_jitter", "rotation_step",
+               "min_visible_fraction", "max_attempts_per_frame"});
+  SweepOptions& s = scene->sweep;
+  scene->trajectory_type = TrajectoryType::kSweep;
+  s.num_frames = static_cast<int>(t.Int("num_frames", s.num_frames, true));
+  s.start_time_ns = t.Int("start_time_ns", s.start_time_ns);
+  s.frame_period_ns = t.Int("frame_period_ns", s.frame_period_ns);
+  if (t.Has("T_world_rig")) s.T_world_rig = ReadPose(t.Get("T_world_rig"), source, "trajectory.T_world_rig");
+  s.pivot = t.Vector3("pivot", s.T_world_rig.translation);
+  s.max_tilt = t.Double("max_tilt", s.max_tilt);
+  s.max_roll = t.Double("max_roll", s.max_roll);
+  s.translation_jitter = t.Vector3("translation_jitter", s.translation_jitter);
+  if (t.Has("rotation_step")) {
+    const std::vector<double> step = t.List("rotation_step", 2);
+    s.min_rotation_step = step[0];
+    s.max_rotation_step = step[1];
+  }
+  s.min_visible_fraction = t.Double("min_visible_fraction", s.min_visible_fraction);
+  s.max_attempts_per_frame =
+      static_cast<int>(t.Int("max_attempts_per_frame", s.max_attempts_per_frame));
+  WithContext(source, "", [&] { s.Check(); return 0; });
+}
+
+void ReadImage(const MapReader& top, const std::string& source, Scene* scene) {
+  if (!top.Has("image")) return;
+  MapReader image(top.Get("image"), source, "image",
+                  {"blur_sigma", "noise_sigma", "vignetting", "exposure"});
+  ImageEffects& e = scene->image;
+  e.blur_sigma = image.Double("blur_sigma", e.blur_sigma);
+  e.noise_sigma = image.Double("noise_sigma", e.noise_sigma);
+  e.vignetting = image.Double("vignetting", e.vignetting);
+  e.exposure = image.Double("exposure", e.exposure);
+  WithContext(source, "", [&] { e.Check(); return 0; });
+}
+
+}  // namespace
+
+Scene ParseSceneYaml(const std::string& yaml_text, const std::string& source_name,
+                     const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source_name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                                          ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root || root.IsNull()) throw InputError(source_name, "", "the scene file is empty");
+  MapReader top(root, source_name, "", {"seed", "camchain", "target", "boards", "trajectory", "image"});
+  Scene scene;
+  scene.source = source_name;
+  const int64_t seed = top.Int("seed", 1);
+  if (seed < 0) throw InputError(source_name, "seed", "expected an integer >= 0");
+  scene.seed = static_cast<uint64_t>(seed);
+  ReadCameras(top, source_name, base_dir, &scene);
+  ReadTargets(top, source_name, base_dir, &scene);
+  ReadTrajectory(top, source_name, base_dir, &scene);
+  ReadImage(top, source_name, &scene);
+  for (size_t i = 0; i < scene.boards.size(); ++i) {
+    WithContext(source_name, "boards[" + std::to_string(i) + "]", [&] {
+      MakeBoardTexture(scene.boards[i].board, scene.boards[i].texture);
+      return 0;
+    });
+  }
+  return scene;
+}
+
+Scene ReadSceneYaml(const std::string& path) {
+  const std::string text = ReadFileToString(path);
+  return ParseSceneYaml(text, path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace rigcal
