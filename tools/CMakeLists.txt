@@ -5,3 +5,4 @@ target_compile_definitions(rigcal PRIVATE RIGCAL_VERSION="${PROJECT_VERSION}")
 rigcal_set_warnings(rigcal)
 # Put the binary at build/rigcal, where README's commands expect it.
 set_target_properties(rigcal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_subdirectory(bench)

@@ -13,6 +13,7 @@ packages=(
   libyaml-cpp-dev        # yaml-cpp 0.7
   nlohmann-json3-dev     # JSON output
   libgtest-dev libgmock-dev  # GoogleTest / GoogleMock
+  libplplot-dev plplot-driver-cairo  # report plots (cairo PNG device, headless)
 )
 
 sudo_cmd=()

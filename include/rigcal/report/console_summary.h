@@ -1,0 +1,16 @@
+// The console summary of `rigcal calibrate`: per camera the intrinsics and
+// reprojection RMS; per pair and model a row with translation (mm), rotation
+// (deg), their sigmas, |xi| with the estimator's and Table I's sigma, chi2
+// per dof, the number of measurements and the status; then the
+// recommendation and any notes. Degrees and millimetres: this is for people.
+#pragma once
+
+#include <string>
+
+#include "rigcal/report/calibration_report.h"
+
+namespace rigcal {
+
+std::string ConsoleSummary(const CalibrationReport& report);
+
+}  // namespace rigcal

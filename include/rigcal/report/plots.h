@@ -1,0 +1,41 @@
+// PNG plots for the HTML report, drawn with PLplot's cairo PNG device
+// (headless; Debian's plplot-driver-cairo). Each function returns the PNG
+// file's bytes; it throws CheckError when PLplot cannot produce them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace rigcal {
+
+struct PlotStyle {
+  int width_px = 640;
+  int height_px = 420;
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+};
+
+// Scatter of 2D points (e.g. reprojection residuals, px); the axes are
+// symmetric about 0 and equal in scale.
+std::string ScatterPlotPng(const std::vector<Eigen::Vector2d>& points, const PlotStyle& style);
+
+// 2D histogram of points over [0, width] x [0, height] (e.g. corner
+// coverage of an image), cells of `cell_px`, y pointing down as in images.
+std::string HeatMapPng(const std::vector<Eigen::Vector2d>& points, int width, int height,
+                       int cell_px, const PlotStyle& style);
+
+// Histogram of values in [lo, hi) with `bins` bins.
+std::string HistogramPng(const std::vector<double>& values, double lo, double hi, int bins,
+                         const PlotStyle& style);
+
+// Grouped bars: for each label, one bar per series (e.g. estimator sigma and
+// Table I prediction per model). Non-finite values are drawn as missing.
+std::string GroupedBarsPng(const std::vector<std::string>& labels,
+                           const std::vector<std::string>& series_names,
+                           const std::vector<std::vector<double>>& values,  // [series][label]
+                           const PlotStyle& style);
+
+}  // namespace rigcal

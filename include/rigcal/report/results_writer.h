@@ -1,0 +1,39 @@
+// Machine-readable outputs of `rigcal calibrate` (CONVENTIONS.md):
+//  - results.json: cameras (intrinsics, reprojection RMS) and, per camera
+//    pair, every model's status, T (4x4, T_cn_cnm1), cov (6x6 over
+//    [omega; v] of a left perturbation of T_cn_cnm1, rad and m),
+//    sigma_rot_deg (3), sigma_trans_m (3, of T's translation vector),
+//    xi_norm_m, sigma_xi_norm_m {estimator, predicted}, the number of
+//    measurements, chi2 per dof, rejected measurements and the observability
+//    diagnosis; and the recommended model.
+//  - camchain.yaml: Kalibr format, extrinsics from each pair's recommended model.
+//  - the OpenCV-style stereo file (cv::FileStorage YAML): R, T (T_cam1_cam0,
+//    as cv::stereoCalibrate returns), K1, D1, K2, D2, image size.
+// Non-finite numbers (unobservable directions) are written as JSON null.
+// Output is deterministic: the same report gives byte-identical files.
+#pragma once
+
+#include <string>
+
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/report/calibration_report.h"
+
+namespace rigcal {
+
+// results.json content.
+std::string ResultsJsonString(const CalibrationReport& report);
+
+// Camchain of the recommended extrinsics; pairs without a recommendation get
+// no T_cn_cnm1.
+Camchain CamchainFromReport(const CalibrationReport& report);
+
+// OpenCV-style stereo calibration of pair `pair_index` (cameras a -> b):
+// R and T map camera a's points into camera b (T_cn_cnm1), as
+// cv::stereoCalibrate. Throws CheckError when the pair has no recommendation.
+std::string StereoFileString(const CalibrationReport& report, int pair_index);
+
+// T_cn_cnm1 and its covariance from an estimator's T_a_b and covariance.
+Rigid3 ToCnCnm1(const EstimationResult& estimate);
+Matrix6d ToCnCnm1Covariance(const EstimationResult& estimate);
+
+}  // namespace rigcal

@@ -1,0 +1,18 @@
+# Extrinsic estimators for Models A, B and C. No OpenCV here (STYLE.md layering).
+rigcal_add_library(estimation
+  SRCS
+    measurements.cc
+    estimation_result.cc
+    estimator_options.cc
+    nuisance_problem.cc
+    observability.cc
+    run_estimator.cc
+    model_ax_b.cc
+    model_ax_yb.cc
+    model_ax_xb.cc
+    solvers/kronecker_rotation.cc
+    solvers/solve_ax_b.cc
+    solvers/solve_ax_yb_shah.cc
+    solvers/solve_ax_xb_park_martin.cc
+  DEPS rigcal_geometry rigcal_util Eigen3::Eigen Ceres::ceres)
+target_include_directories(rigcal_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,379 @@
+#include "nuisance_problem.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+#include "rigcal/estimation/cost_functions/correlated_cost_function.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal::internal {
+namespace {
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Matrix76 = Eigen::Matrix<double, 7, 6, Eigen::RowMajor>;
+
+// Joint covariance of the stacked raw errors [e_a0; e_b0; e_a1; e_b1; ...] of the active
+// measurements (camera a and b independent), and its whitening W = L^-1.
+Eigen::MatrixXd JointWhitening(const NuisanceModel& model, const std::vector<int>& active) {
+  const int n = static_cast<int>(active.size());
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(12 * n, 12 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int ki = active[i], kj = active[j];
+      if (model.joint.a.size() > 0) {
+        sigma.block<6, 6>(12 * i, 12 * j) = model.joint.a.block<6, 6>(6 * ki, 6 * kj);
+      } else if (i == j) {
+        sigma.block<6, 6>(12 * i, 12 * j) = model.cov_a[ki];
+      }
+      if (model.joint.b.size() > 0) {
+        sigma.block<6, 6>(12 * i + 6, 12 * j + 6) = model.joint.b.block<6, 6>(6 * ki, 6 * kj);
+      } else if (i == j) {
+        sigma.block<6, 6>(12 * i + 6, 12 * j + 6) = model.cov_b[ki];
+      }
+    }
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  RIGCAL_CHECK(llt.info() == Eigen::Success) << "joint covariance is not positive definite";
+  Eigen::MatrixXd w = Eigen::MatrixXd::Identity(12 * n, 12 * n);
+  llt.matrixL().solveInPlace(w);
+  return w;
+}
+
+// Evaluates `cost` at the given blocks; fills the 12 residuals and, if `tangent_jac` is not
+// null, the tangent-space Jacobians (12 x 6 per block).
+void EvaluateTangent(const ceres::CostFunction& cost, const std::vector<const double*>& params,
+                     Eigen::Matrix<double, 12, 1>* residual,
+                     std::vector<Eigen::Matrix<double, 12, 6>>* tangent_jac) {
+  const size_t nb = params.size();
+  std::vector<RowMajorMatrix> amb(nb, RowMajorMatrix(12, 7));
+  std::vector<double*> ptrs(nb);
+  for (size_t j = 0; j < nb; ++j) ptrs[j] = amb[j].data();
+  RIGCAL_CHECK(cost.Evaluate(params.data(), residual->data(),
+                             tangent_jac != nullptr ? ptrs.data() : nullptr))
+      << "cost function evaluation failed";
+  if (tangent_jac == nullptr) return;
+  tangent_jac->resize(nb);
+  Se3LeftManifold manifold;
+  for (size_t j = 0; j < nb; ++j) {
+    Matrix76 plus;
+    manifold.PlusJacobian(params[j], plus.data());
+    (*tangent_jac)[j] = amb[j] * plus;
+  }
+}
+
+std::vector<std::array<double, 7>> Pack(const std::vector<Rigid3>& transforms) {
+  std::vector<std::array<double, 7>> out;
+  for (const Rigid3& t : transforms) out.push_back(PackRigid3(t));
+  return out;
+}
+
+std::unique_ptr<ceres::CostFunction> WhitenedCost(const NuisanceModel& model, int k) {
+  Matrix6d la, lb;
+  RIGCAL_CHECK(SqrtInformation(model.cov_a[k], &la) && SqrtInformation(model.cov_b[k], &lb));
+  return std::unique_ptr<ceres::CostFunction>(model.make_cost(k, la, lb));
+}
+
+void ConfigureSolver(const EstimatorOptions& options, ceres::Solver::Options* so) {
+  so->minimizer_type = ceres::TRUST_REGION;
+  so->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so->max_num_iterations = options.max_iterations;
+  so->function_tolerance = options.function_tolerance;
+  so->gradient_tolerance = options.gradient_tolerance;
+  so->parameter_tolerance = options.parameter_tolerance;
+  so->num_threads = options.num_threads;
+  so->logging_type = ceres::SILENT;
+  so->minimizer_progress_to_stdout = false;
+}
+
+// Regularised lower incomplete gamma P(a, x) (Numerical Recipes' series / continued fraction).
+double RegularizedGammaQ(double a, double x) {
+  if (x <= 0.0) return 1.0;
+  const double gln = std::lgamma(a);
+  if (x < a + 1.0) {
+    double sum = 1.0 / a, del = sum, ap = a;
+    for (int n = 0; n < 500; ++n) {
+      ap += 1.0;
+      del *= x / ap;
+      sum += del;
+      if (std::abs(del) < std::abs(sum) * 1e-15) break;
+    }
+    return 1.0 - sum * std::exp(-x + a * std::log(x) - gln);
+  }
+  const double tiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 500; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1.0) < 1e-15) break;
+  }
+  return std::exp(-x + a * std::log(x) - gln) * h;
+}
+
+}  // namespace
+
+bool SqrtInformation(const Matrix6d& cov, Matrix6d* sqrt_info) {
+  if (!cov.allFinite() || (cov - cov.transpose()).norm() > 1e-9 * cov.norm()) return false;
+  const Eigen::LLT<Matrix6d> llt(0.5 * (cov + cov.transpose()));
+  if (llt.info() != Eigen::Success) return false;
+  Matrix6d l_inv = Matrix6d::Identity();
+  llt.matrixL().solveInPlace(l_inv);
+  if (!l_inv.allFinite()) return false;
+  *sqrt_info = l_inv;
+  return true;
+}
+
+std::string ValidateCovariances(const NuisanceModel& model) {
+  Matrix6d unused;
+  for (int k = 0; k < model.size(); ++k) {
+    if (!SqrtInformation(model.cov_a[k], &unused)) {
+      return "measurement " + std::to_string(k) +
+             ": covariance of camera a is not symmetric positive definite";
+    }
+    if (!SqrtInformation(model.cov_b[k], &unused)) {
+      return "measurement " + std::to_string(k) +
+             ": covariance of camera b is not symmetric positive definite";
+    }
+  }
+  const auto check_joint = [&](const Eigen::MatrixXd& j, const char* cam) -> std::string {
+    if (j.size() == 0) return "";
+    if (j.rows() != 6 * model.size() || j.cols() != 6 * model.size()) {
+      return std::string("joint covariance of camera ") + cam + " is " + std::to_string(j.rows()) +
+             "x" + std::to_string(j.cols()) + ", expected " + std::to_string(6 * model.size()) +
+             " square";
+    }
+    if (!j.allFinite() || Eigen::LLT<Eigen::MatrixXd>(j).info() != Eigen::Success) {
+      return std::string("joint covariance of camera ") + cam +
+             " is not symmetric positive definite";
+    }
+    return "";
+  };
+  std::string err = check_joint(model.joint.a, "a");
+  return err.empty() ? check_joint(model.joint.b, "b") : err;
+}
+
+NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<int>& active,
+                                 const NuisanceState& state, const EstimatorOptions& options,
+                                 bool robust)
+    : model_(model), active_(active), options_(options) {
+  unknowns_ = Pack(state.unknowns);
+  for (int k : active_) nuisance_.push_back(PackRigid3(state.nuisance[k]));
+  if (robust && !model.correlated()) {
+    if (options.robust_loss == RobustLoss::kHuber) {
+      loss_ = std::make_unique<ceres::HuberLoss>(options.robust_loss_scale);
+    } else if (options.robust_loss == RobustLoss::kCauchy) {
+      loss_ = std::make_unique<ceres::CauchyLoss>(options.robust_loss_scale);
+    }
+  }
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_ = std::make_unique<ceres::Problem>(po);
+  for (auto& u : unknowns_) problem_->AddParameterBlock(u.data(), 7, &manifold_);
+  for (auto& p : nuisance_) problem_->AddParameterBlock(p.data(), 7, &manifold_);
+  const int nu = model.num_unknowns;
+  if (!model.correlated()) {
+    for (size_t i = 0; i < active_.size(); ++i) {
+      std::vector<double*> blocks;
+      for (auto& u : unknowns_) blocks.push_back(u.data());
+      blocks.push_back(nuisance_[i].data());
+      problem_->AddResidualBlock(WhitenedCost(model, active_[i]).release(), loss_.get(), blocks);
+    }
+    return;
+  }
+  std::vector<std::unique_ptr<ceres::CostFunction>> inner;
+  std::vector<std::vector<int>> indices;
+  std::vector<double*> blocks;
+  for (auto& u : unknowns_) blocks.push_back(u.data());
+  for (size_t i = 0; i < active_.size(); ++i) {
+    inner.emplace_back(model.make_cost(active_[i], Matrix6d::Identity(), Matrix6d::Identity()));
+    std::vector<int> idx;
+    for (int u = 0; u < nu; ++u) idx.push_back(u);
+    idx.push_back(nu + static_cast<int>(i));
+    indices.push_back(idx);
+    blocks.push_back(nuisance_[i].data());
+  }
+  const std::vector<int> sizes(blocks.size(), 7);
+  problem_->AddResidualBlock(new CorrelatedCostFunction(std::move(inner), std::move(indices), sizes,
+                                                        JointWhitening(model, active_)),
+                             nullptr, blocks);
+}
+
+ceres::Solver::Summary NuisanceProblem::Solve() {
+  ceres::Solver::Options so;
+  ConfigureSolver(options_, &so);
+  if (model_.correlated()) {
+    so.linear_solver_type = ceres::DENSE_QR;
+  } else {
+    so.linear_solver_type = ceres::DENSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (auto& p : nuisance_) ordering->AddElementToGroup(p.data(), 0);
+    for (auto& u : unknowns_) ordering->AddElementToGroup(u.data(), 1);
+    so.linear_solver_ordering = ordering;
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem_.get(), &summary);
+  return summary;
+}
+
+void NuisanceProblem::CopyTo(NuisanceState* state) const {
+  state->unknowns.clear();
+  for (const auto& u : unknowns_) state->unknowns.push_back(UnpackRigid3(u.data()));
+  for (size_t i = 0; i < active_.size(); ++i) {
+    state->nuisance[active_[i]] = UnpackRigid3(nuisance_[i].data());
+  }
+}
+
+bool NuisanceProblem::Covariance(std::vector<Matrix6d>* covs, std::string* message) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  // SuiteSparseQR is ~10x faster than Eigen's SparseQR on these problems.
+  co.sparse_linear_algebra_library_type =
+      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
+                                                                            : ceres::EIGEN_SPARSE;
+  co.num_threads = options_.num_threads;
+  co.apply_loss_function = true;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (const auto& u : unknowns_) blocks.emplace_back(u.data(), u.data());
+  if (!covariance.Compute(blocks, problem_.get())) {
+    *message = "ceres::Covariance failed (rank-deficient Jacobian)";
+    return false;
+  }
+  covs->clear();
+  for (const auto& u : unknowns_) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
+    if (!covariance.GetCovarianceBlockInTangentSpace(u.data(), u.data(), c.data())) {
+      *message = "ceres::Covariance could not return a block";
+      return false;
+    }
+    covs->push_back(0.5 * (c + c.transpose()));
+  }
+  return true;
+}
+
+Eigen::MatrixXd MarginalFisherInformation(const NuisanceModel& model,
+                                          const std::vector<int>& active,
+                                          const NuisanceState& state) {
+  const int nu = model.num_unknowns;
+  const int du = 6 * nu;
+  const auto unknowns = Pack(state.unknowns);
+  const int n = static_cast<int>(active.size());
+  // Per measurement: tangent Jacobians [J_u (12 x du), J_n (12 x 6)].
+  std::vector<Eigen::MatrixXd> ju(n);
+  std::vector<Eigen::Matrix<double, 12, 6>> jn(n);
+  for (int i = 0; i < n; ++i) {
+    const int k = active[i];
+    const auto nuisance = PackRigid3(state.nuisance[k]);
+    std::vector<const double*> params;
+    for (const auto& u : unknowns) params.push_back(u.data());
+    params.push_back(nuisance.data());
+    std::unique_ptr<ceres::CostFunction> cost =
+        model.correlated() ? std::unique_ptr<ceres::CostFunction>(
+                                 model.make_cost(k, Matrix6d::Identity(), Matrix6d::Identity()))
+                           : WhitenedCost(model, k);
+    Eigen::Matrix<double, 12, 1> r;
+    std::vector<Eigen::Matrix<double, 12, 6>> jac;
+    EvaluateTangent(*cost, params, &r, &jac);
+    ju[i].resize(12, du);
+    for (int u = 0; u < nu; ++u) ju[i].middleCols<6>(6 * u) = jac[u];
+    jn[i] = jac[nu];
+  }
+  if (!model.correlated()) {
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(du, du);
+    for (int i = 0; i < n; ++i) {
+      const Matrix6d hnn = jn[i].transpose() * jn[i];
+      const Eigen::MatrixXd hnu = jn[i].transpose() * ju[i];
+      h += ju[i].transpose() * ju[i] - hnu.transpose() * hnn.ldlt().solve(hnu);
+    }
+    return 0.5 * (h + h.transpose());
+  }
+  // Correlated: dense whitened Jacobian W [J_raw], then the Schur complement.
+  Eigen::MatrixXd jraw = Eigen::MatrixXd::Zero(12 * n, du + 6 * n);
+  for (int i = 0; i < n; ++i) {
+    jraw.block(12 * i, 0, 12, du) = ju[i];
+    jraw.block(12 * i, du + 6 * i, 12, 6) = jn[i];
+  }
+  const Eigen::MatrixXd j = JointWhitening(model, active).triangularView<Eigen::Lower>() * jraw;
+  const Eigen::MatrixXd h = j.transpose() * j;
+  const Eigen::MatrixXd hnu = h.bottomLeftCorner(6 * n, du);
+  const Eigen::MatrixXd m = h.topLeftCorner(du, du) -
+                            hnu.transpose() * h.bottomRightCorner(6 * n, 6 * n).ldlt().solve(hnu);
+  return 0.5 * (m + m.transpose());
+}
+
+void RefineNuisance(const NuisanceModel& model, int k, const std::vector<Rigid3>& unknowns,
+                    Rigid3* nuisance) {
+  auto u = Pack(unknowns);
+  auto p = PackRigid3(*nuisance);
+  Se3LeftManifold manifold;
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::vector<double*> blocks;
+  for (auto& x : u) {
+    problem.AddParameterBlock(x.data(), 7, &manifold);
+    problem.SetParameterBlockConstant(x.data());
+    blocks.push_back(x.data());
+  }
+  problem.AddParameterBlock(p.data(), 7, &manifold);
+  blocks.push_back(p.data());
+  problem.AddResidualBlock(WhitenedCost(model, k).release(), nullptr, blocks);
+  ceres::Solver::Options so;
+  ConfigureSolver(EstimatorOptions(), &so);
+  so.linear_solver_type = ceres::DENSE_QR;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  *nuisance = UnpackRigid3(p.data());
+}
+
+double MeasurementChi2(const NuisanceModel& model, int k, const NuisanceState& state) {
+  const auto unknowns = Pack(state.unknowns);
+  const auto nuisance = PackRigid3(state.nuisance[k]);
+  std::vector<const double*> params;
+  for (const auto& u : unknowns) params.push_back(u.data());
+  params.push_back(nuisance.data());
+  Eigen::Matrix<double, 12, 1> r;
+  EvaluateTangent(*WhitenedCost(model, k), params, &r, nullptr);
+  return r.squaredNorm();
+}
+
+double TotalChi2(const NuisanceModel& model, const std::vector<int>& active,
+                 const NuisanceState& state) {
+  if (!model.correlated()) {
+    double sum = 0.0;
+    for (int k : active) sum += MeasurementChi2(model, k, state);
+    return sum;
+  }
+  const auto unknowns = Pack(state.unknowns);
+  const int n = static_cast<int>(active.size());
+  Eigen::VectorXd e(12 * n);
+  for (int i = 0; i < n; ++i) {
+    const auto nuisance = PackRigid3(state.nuisance[active[i]]);
+    std::vector<const double*> params;
+    for (const auto& u : unknowns) params.push_back(u.data());
+    params.push_back(nuisance.data());
+    std::unique_ptr<ceres::CostFunction> cost(
+        model.make_cost(active[i], Matrix6d::Identity(), Matrix6d::Identity()));
+    Eigen::Matrix<double, 12, 1> r;
+    EvaluateTangent(*cost, params, &r, nullptr);
+    e.segment<12>(12 * i) = r;
+  }
+  return (JointWhitening(model, active).triangularView<Eigen::Lower>() * e).squaredNorm();
+}
+
+double Chi2UpperTail(double x, int dof) {
+  RIGCAL_CHECK_GT(dof, 0);
+  if (!(x > 0.0)) return 1.0;
+  if (!std::isfinite(x)) return 0.0;
+  return RegularizedGammaQ(0.5 * dof, 0.5 * x);
+}
+
+}  // namespace rigcal::internal

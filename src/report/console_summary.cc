@@ -1,0 +1,64 @@
+#include "rigcal/report/console_summary.h"
+
+#include "format_util.h"
+
+namespace rigcal {
+
+using internal::Format;
+using internal::Num;
+
+std::string ConsoleSummary(const CalibrationReport& report) {
+  std::string out;
+  out += "cameras\n";
+  out += Format("  %-8s %-15s %9s %9s %9s %9s %8s %7s %s\n", "name", "model", "fx", "fy", "cx",
+                "cy", "rms px", "frames", "intrinsics");
+  for (const CameraReport& c : report.cameras) {
+    out += Format("  %-8s %-15s %9.3f %9.3f %9.3f %9.3f %8.3f %7d %s\n", c.name.c_str(),
+                  CameraModelName(c.camera.model_id).c_str(), c.camera.fx(), c.camera.fy(),
+                  c.camera.cx(), c.camera.cy(), c.reprojection_rms_px, c.num_frames_used,
+                  c.intrinsics_given ? "given" : "calibrated");
+    if (!c.rejected_frames.empty()) {
+      out += Format("           rejected %zu frame(s):", c.rejected_frames.size());
+      for (size_t i = 0; i < c.rejected_frames.size() && i < 5; ++i) {
+        out += " " + c.rejected_frames[i] + (i + 1 < c.rejected_frames.size() ? ";" : "");
+      }
+      out += c.rejected_frames.size() > 5 ? " ...\n" : "\n";
+    }
+  }
+  for (const PairReport& p : report.pairs) {
+    const std::string a = report.cameras.at(p.camera_a).name;
+    const std::string b = report.cameras.at(p.camera_b).name;
+    out += Format("\npair %s -> %s   (T_%s_%s: maps %s points into %s; mm, deg)\n", a.c_str(),
+                  b.c_str(), b.c_str(), a.c_str(), a.c_str(), b.c_str());
+    out += Format("  %-7s %-14s %26s %8s %8s %8s %17s %7s %5s\n", "model", "status",
+                  "t [x y z] mm", "|t| mm", "rot deg", "s_rot", "s|t| est/Table I", "chi2/n",
+                  "n");
+    for (const ModelReport& m : p.models) {
+      const internal::ModelFigures f = internal::FiguresOf(m);
+      const char* eq = m.model == 'A' ? "AX=B" : m.model == 'B' ? "AX=YB" : "AX=XB";
+      std::string t = m.status == ModelStatus::kOk
+                          ? Format("[%8.3f %8.3f %8.3f]", f.t_mm.x(), f.t_mm.y(), f.t_mm.z())
+                          : std::string("-");
+      const double s_rot = f.sigma_rot_deg.norm();
+      out += Format("  %c %-6s%-14s %26s %8s %8s %8s %8s/%-8s %7s %5d\n", m.model, eq,
+                    ModelStatusName(m.status), t.c_str(), Num(f.xi_mm).c_str(),
+                    Num(f.angle_deg, "%.4f").c_str(), Num(s_rot, "%.4f").c_str(),
+                    Num(f.sigma_xi_est_mm).c_str(), Num(f.sigma_xi_pred_mm).c_str(),
+                    Num(f.chi2_per_dof, "%.2f").c_str(), m.num_measurements);
+      if (m.status != ModelStatus::kOk && !m.reason.empty()) {
+        out += "         " + m.reason + "\n";
+      }
+    }
+    out += p.recommended ? Format("  recommended: Model %c. ", p.recommended)
+                         : std::string("  no model can be recommended. ");
+    out += p.recommendation + "\n";
+    for (const std::string& n : p.notes) out += "  note: " + n + "\n";
+  }
+  if (!report.warnings.empty()) {
+    out += "\nwarnings\n";
+    for (const std::string& w : report.warnings) out += "  " + w + "\n";
+  }
+  return out;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,183 @@
+#include "rigcal/report/plots.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <plplot/plstream.h>
+
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+// Colour map 0 entries used below (PLplot's default map draws axes in red).
+enum Colour { kBackground = 0, kAxes = 1, kBlue = 2, kOrange = 3, kGrey = 4 };
+
+// A PLplot stream drawing into a temporary PNG; Finish() returns its bytes.
+class PngCanvas {
+ public:
+  explicit PngCanvas(const PlotStyle& style) {
+    char name[] = "/tmp/rigcal_plot_XXXXXX";
+    const int fd = mkstemp(name);
+    RIGCAL_CHECK(fd >= 0) << "cannot create a temporary file for a plot";
+    ::close(fd);
+    path_ = name;
+    pls_ = std::make_unique<plstream>();
+    pls_->sdev("pngcairo");
+    pls_->sfnam(path_.c_str());
+    pls_->spage(0.0, 0.0, style.width_px, style.height_px, 0, 0);
+    pls_->scol0(kBackground, 255, 255, 255);
+    pls_->scol0(kAxes, 0, 0, 0);
+    pls_->scol0(kBlue, 31, 119, 180);
+    pls_->scol0(kOrange, 255, 127, 14);
+    pls_->scol0(kGrey, 160, 160, 160);
+    pls_->init();
+    pls_->schr(0.0, 0.8);
+  }
+  ~PngCanvas() { std::remove(path_.c_str()); }
+  PngCanvas(const PngCanvas&) = delete;
+  PngCanvas& operator=(const PngCanvas&) = delete;
+
+  plstream& pls() { return *pls_; }
+
+  void Frame(double x0, double x1, double y0, double y1, const PlotStyle& style, int axis = 0) {
+    pls_->col0(kAxes);
+    pls_->env(x0, x1, y0, y1, 0, axis);
+    pls_->lab(style.x_label.c_str(), style.y_label.c_str(), style.title.c_str());
+  }
+
+  std::string Finish() {
+    pls_.reset();  // plend1: flushes and closes the PNG
+    std::string bytes = ReadFileToString(path_);
+    RIGCAL_CHECK(bytes.size() > 8 && bytes.compare(1, 3, "PNG") == 0)
+        << "PLplot did not write a PNG (is plplot-driver-cairo installed?)";
+    return bytes;
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<plstream> pls_;
+};
+
+}  // namespace
+
+std::string ScatterPlotPng(const std::vector<Eigen::Vector2d>& points, const PlotStyle& style) {
+  PngCanvas canvas(style);
+  double r = 0.1;
+  for (const auto& p : points) r = std::max({r, std::abs(p.x()), std::abs(p.y())});
+  r *= 1.1;
+  canvas.Frame(-r, r, -r, r, style, 1);
+  std::vector<PLFLT> x, y;
+  for (const auto& p : points) {
+    x.push_back(p.x());
+    y.push_back(p.y());
+  }
+  canvas.pls().col0(kBlue);
+  if (!x.empty()) canvas.pls().poin(static_cast<PLINT>(x.size()), x.data(), y.data(), 1);
+  return canvas.Finish();
+}
+
+std::string HeatMapPng(const std::vector<Eigen::Vector2d>& points, int width, int height,
+                       int cell_px, const PlotStyle& style) {
+  RIGCAL_CHECK(width > 0 && height > 0 && cell_px > 0);
+  const int nx = (width + cell_px - 1) / cell_px, ny = (height + cell_px - 1) / cell_px;
+  std::vector<std::vector<PLFLT>> counts(nx, std::vector<PLFLT>(ny, 0.0));
+  double max_count = 1.0;
+  for (const auto& p : points) {
+    const int i = static_cast<int>(std::floor(p.x() / cell_px));
+    const int j = static_cast<int>(std::floor(p.y() / cell_px));
+    if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+    max_count = std::max(max_count, ++counts[i][j]);
+  }
+  std::vector<PLFLT*> rows(nx);
+  for (int i = 0; i < nx; ++i) rows[i] = counts[i].data();
+  PngCanvas canvas(style);
+  PLINT n_levels = 2;
+  PLFLT pos[2] = {0.0, 1.0}, red[2] = {1.0, 0.8}, green[2] = {1.0, 0.1}, blue[2] = {1.0, 0.1};
+  canvas.pls().scmap1l(true, n_levels, pos, red, green, blue, nullptr);
+  // Window with y reversed, so that image row 0 is at the top as in the image.
+  canvas.pls().adv(0);
+  canvas.pls().vpas(0.1, 0.95, 0.12, 0.9, static_cast<double>(height) / width);
+  canvas.pls().wind(0, width, height, 0);
+  canvas.pls().image(rows.data(), nx, ny, 0, width, 0, height, 0, max_count, 0, width, 0, height);
+  canvas.pls().col0(kAxes);
+  canvas.pls().box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  canvas.pls().lab(style.x_label.c_str(), style.y_label.c_str(), style.title.c_str());
+  return canvas.Finish();
+}
+
+std::string HistogramPng(const std::vector<double>& values, double lo, double hi, int bins,
+                         const PlotStyle& style) {
+  RIGCAL_CHECK(hi > lo && bins > 0);
+  std::vector<double> counts(bins, 0.0);
+  for (double v : values) {
+    if (!(v >= lo && v < hi)) continue;
+    counts[std::min(bins - 1, static_cast<int>((v - lo) / (hi - lo) * bins))] += 1.0;
+  }
+  const double top = std::max(1.0, *std::max_element(counts.begin(), counts.end())) * 1.1;
+  PngCanvas canvas(style);
+  canvas.Frame(lo, hi, 0.0, top, style);
+  const double w = (hi - lo) / bins;
+  for (int i = 0; i < bins; ++i) {
+    if (counts[i] <= 0.0) continue;
+    PLFLT x[4] = {lo + i * w, lo + i * w, lo + (i + 1) * w, lo + (i + 1) * w};
+    PLFLT y[4] = {0.0, counts[i], counts[i], 0.0};
+    canvas.pls().col0(kBlue);
+    canvas.pls().fill(4, x, y);
+    canvas.pls().col0(kAxes);
+    canvas.pls().line(4, x, y);
+  }
+  return canvas.Finish();
+}
+
+std::string GroupedBarsPng(const std::vector<std::string>& labels,
+                           const std::vector<std::string>& series_names,
+                           const std::vector<std::vector<double>>& values,
+                           const PlotStyle& style) {
+  const int n = static_cast<int>(labels.size());
+  const int s = static_cast<int>(series_names.size());
+  RIGCAL_CHECK(n > 0 && s > 0 && static_cast<int>(values.size()) == s);
+  double top = 0.0;
+  for (const auto& series : values) {
+    for (double v : series) {
+      if (std::isfinite(v)) top = std::max(top, v);
+    }
+  }
+  top = top > 0.0 ? 1.25 * top : 1.0;
+  PngCanvas canvas(style);
+  canvas.pls().col0(kAxes);
+  canvas.pls().env(0.0, n, 0.0, top, 0, -2);
+  canvas.pls().box("bc", 0.0, 0, "bcnstv", 0.0, 0);
+  canvas.pls().lab("", style.y_label.c_str(), style.title.c_str());
+  const int colours[] = {kBlue, kOrange, kGrey};
+  const double bar = 0.8 / s;
+  for (int i = 0; i < n; ++i) {
+    canvas.pls().col0(kAxes);
+    canvas.pls().mtex("b", 1.5, (i + 0.5) / n, 0.5, labels[i].c_str());
+    for (int k = 0; k < s; ++k) {
+      const double v = values[k].at(i);
+      const double x0 = i + 0.1 + k * bar;
+      if (!std::isfinite(v)) {
+        canvas.pls().col0(kAxes);
+        canvas.pls().ptex(x0 + bar / 2, 0.03 * top, 1.0, 0.0, 0.5, "n/a");
+        continue;
+      }
+      PLFLT x[4] = {x0, x0, x0 + bar, x0 + bar}, y[4] = {0.0, v, v, 0.0};
+      canvas.pls().col0(colours[k % 3]);
+      canvas.pls().fill(4, x, y);
+    }
+  }
+  // Legend as text in the top-left corner, one line per series.
+  for (int k = 0; k < s; ++k) {
+    canvas.pls().col0(colours[k % 3]);
+    canvas.pls().mtex("t", -1.5 - 1.3 * k, 0.02, 0.0, ("#(229) " + series_names[k]).c_str());
+  }
+  return canvas.Finish();
+}
+
+}  // namespace rigcal

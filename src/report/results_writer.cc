@@ -1,0 +1,211 @@
+#include "rigcal/report/results_writer.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "rigcal/geometry/covariance_propagation.h"
+#include "rigcal/geometry/rotation.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// Finite numbers as numbers, the rest as null (JSON has no NaN or inf).
+Json Number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+Json MatrixJson(const Eigen::MatrixXd& m) {
+  Json rows = Json::array();
+  for (int r = 0; r < m.rows(); ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < m.cols(); ++c) row.push_back(Number(m(r, c)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Json VectorJson(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(Number(x));
+  return a;
+}
+
+Json CameraJson(const CameraReport& c) {
+  const CameraIntrinsics in = FromCamera(c.camera);
+  Json j;
+  j["name"] = c.name;
+  j["camera_model"] = CameraModelName(c.camera.model_id);
+  j["intrinsics"] = VectorJson({in.intrinsics.begin(), in.intrinsics.end()});
+  j["distortion_model"] = in.distortion_model;
+  j["distortion_coeffs"] = VectorJson(in.distortion_coeffs);
+  j["resolution"] = {in.width, in.height};
+  j["intrinsics_given"] = c.intrinsics_given;
+  j["params_sigma"] = VectorJson(c.params_sigma);
+  j["reprojection_rms_px"] = Number(c.reprojection_rms_px);
+  j["num_images"] = c.num_images;
+  j["num_frames_used"] = c.num_frames_used;
+  j["num_corners"] = c.num_corners;
+  j["rejected_frames"] = c.rejected_frames;
+  return j;
+}
+
+Json ObservabilityJson(const ObservabilityDiagnosis& o) {
+  Json j;
+  j["eigenvalues"] = VectorJson(std::vector<double>(o.eigenvalues.data(),
+                                                    o.eigenvalues.data() + o.eigenvalues.size()));
+  j["num_unobservable"] = o.num_unobservable;
+  j["num_weak"] = o.num_weak;
+  j["directions"] = o.directions;
+  j["theta_deg"] = {{"min", Number(o.theta_min * kRadToDeg)},
+                    {"median", Number(o.theta_median * kRadToDeg)},
+                    {"max", Number(o.theta_max * kRadToDeg)}};
+  j["advice"] = o.advice;
+  return j;
+}
+
+Json ModelJson(const ModelReport& m) {
+  Json j;
+  j["status"] = ModelStatusName(m.status);
+  if (!m.reason.empty()) j["reason"] = m.reason;
+  j["num_measurements"] = m.num_measurements;
+  if (m.status == ModelStatus::kNotApplicable) return j;
+  const EstimationResult& e = m.estimate;
+  const bool ok = m.status == ModelStatus::kOk;
+  const Rigid3 T = ToCnCnm1(e);
+  const Matrix6d cov = ToCnCnm1Covariance(e);
+  const Eigen::Matrix3d cov_t = TranslationCovariance(T, cov);
+  j["T"] = ok ? MatrixJson(T.ToMatrix()) : Json(nullptr);
+  j["cov"] = ok ? MatrixJson(cov) : Json(nullptr);
+  Json sr = Json::array(), st = Json::array();
+  for (int i = 0; i < 3; ++i) {
+    sr.push_back(ok ? Number(std::sqrt(cov(i, i)) * kRadToDeg) : Json(nullptr));
+    st.push_back(ok ? Number(std::sqrt(cov_t(i, i))) : Json(nullptr));
+  }
+  j["sigma_rot_deg"] = sr;
+  j["sigma_trans_m"] = st;
+  j["xi_norm_m"] = ok ? Number(e.xi_norm) : Json(nullptr);
+  j["sigma_xi_norm_m"] = {{"estimator", ok ? Number(e.sigma_xi_norm) : Json(nullptr)},
+                          {"predicted", Number(m.prediction.sigma_xi_norm)}};
+  j["prediction_equation"] = m.prediction.equation;
+  j["chi2_per_dof"] = Number(e.chi2_per_dof);
+  j["dof"] = e.dof;
+  j["iterations"] = e.iterations;
+  j["termination"] = e.termination;
+  j["rejected"] = e.rejected;
+  if (m.model == 'B' && ok) {
+    j["T_w_v"] = MatrixJson(e.T_w_v.ToMatrix());
+    j["cov_w_v"] = MatrixJson(e.cov_w_v);
+  }
+  j["observability"] = ObservabilityJson(e.observability);
+  j["message"] = e.message;
+  return j;
+}
+
+}  // namespace
+
+Rigid3 ToCnCnm1(const EstimationResult& estimate) { return estimate.T_a_b.Inverse(); }
+
+Matrix6d ToCnCnm1Covariance(const EstimationResult& estimate) {
+  return InverseCovariance(estimate.T_a_b, estimate.cov);
+}
+
+std::string ResultsJsonString(const CalibrationReport& report) {
+  Json j;
+  j["rigcal_results_version"] = 1;
+  j["dataset"] = report.dataset;
+  j["target"] = report.target_file;
+  j["conventions"] =
+      "T is T_cn_cnm1 (maps points of cam(n-1) into cam(n)); cov is 6x6 over [omega; v] "
+      "(rad, m) of a left perturbation T = exp(delta) * T_hat of T_cn_cnm1; sigma_trans_m "
+      "are the standard deviations of T's translation vector";
+  Json cams = Json::array();
+  for (const CameraReport& c : report.cameras) cams.push_back(CameraJson(c));
+  j["cameras"] = cams;
+  Json pairs = Json::array();
+  for (const PairReport& p : report.pairs) {
+    Json pj;
+    pj["from"] = report.cameras.at(p.camera_a).name;
+    pj["to"] = report.cameras.at(p.camera_b).name;
+    Json models;
+    for (const ModelReport& m : p.models) models[std::string(1, m.model)] = ModelJson(m);
+    pj["models"] = models;
+    pj["recommended"] = p.recommended ? Json(std::string(1, p.recommended)) : Json(nullptr);
+    pj["recommendation"] = p.recommendation;
+    pj["notes"] = p.notes;
+    pairs.push_back(pj);
+  }
+  j["pairs"] = pairs;
+  j["warnings"] = report.warnings;
+  return j.dump(2) + "\n";
+}
+
+Camchain CamchainFromReport(const CalibrationReport& report) {
+  Camchain chain;
+  for (const CameraReport& c : report.cameras) {
+    CamchainCamera cc;
+    cc.intrinsics = FromCamera(c.camera);
+    chain.cameras.push_back(cc);
+  }
+  for (const PairReport& p : report.pairs) {
+    const ModelReport* m = p.Recommended();
+    if (m == nullptr) continue;
+    chain.cameras.at(p.camera_b).T_cn_cnm1 = ToCnCnm1(m->estimate);
+  }
+  return chain;
+}
+
+std::string StereoFileString(const CalibrationReport& report, int pair_index) {
+  const PairReport& p = report.pairs.at(pair_index);
+  const ModelReport* m = p.Recommended();
+  RIGCAL_CHECK(m != nullptr) << "pair " << pair_index << " has no recommended model";
+  const Rigid3 T = ToCnCnm1(m->estimate);
+  const Camera& a = report.cameras.at(p.camera_a).camera;
+  const Camera& b = report.cameras.at(p.camera_b).camera;
+  // cv::FileStorage's YAML layout, written by hand so that the report module
+  // needs no OpenCV; cv::FileStorage reads it back (tested).
+  std::string out = "%YAML:1.0\n---\n";
+  char buf[128];
+  auto matrix = [&](const std::string& name, const Eigen::MatrixXd& mat) {
+    out += name + ": !!opencv-matrix\n   rows: " + std::to_string(mat.rows()) +
+           "\n   cols: " + std::to_string(mat.cols()) + "\n   dt: d\n   data: [ ";
+    for (int r = 0; r < mat.rows(); ++r) {
+      for (int c = 0; c < mat.cols(); ++c) {
+        std::snprintf(buf, sizeof(buf), "%.17g", mat(r, c));
+        out += buf;
+        if (r + 1 < mat.rows() || c + 1 < mat.cols()) out += ", ";
+      }
+    }
+    out += " ]\n";
+  };
+  auto K = [](const Camera& cam) {
+    Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
+    k(0, 0) = cam.fx();
+    k(1, 1) = cam.fy();
+    k(0, 2) = cam.cx();
+    k(1, 2) = cam.cy();
+    return k;
+  };
+  auto D = [](const Camera& cam) {
+    const std::vector<double> d = cam.DistortionCoeffs();
+    return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(d.data(), 1, d.size()));
+  };
+  out += "image_width: " + std::to_string(a.width) + "\nimage_height: " +
+         std::to_string(a.height) + "\n";
+  out += std::string("camera_model_1: ") + CameraModelName(a.model_id) + "\n";
+  out += std::string("camera_model_2: ") + CameraModelName(b.model_id) + "\n";
+  matrix("K1", K(a));
+  matrix("D1", D(a));
+  matrix("K2", K(b));
+  matrix("D2", D(b));
+  matrix("R", T.RotationMatrix());
+  matrix("T", T.translation);
+  out += std::string("model: ") + m->model + "\n";
+  return out;
+}
+
+}  // namespace rigcal

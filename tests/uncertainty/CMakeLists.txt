@@ -1,0 +1,1 @@
+rigcal_add_test(uncertainty table1_prediction_test SRCS table1_prediction_test.cc DEPS rigcal_uncertainty)

@@ -1,0 +1,268 @@
+// Benchmark (not a test): rigcal's detectors against OpenCV's aruco
+// (DICT_APRILTAG_36h11, markerBorderBits = 2, sub-pixel corner refinement),
+// stock apriltag 3 (its tag36h11, and the same with the border widened to
+// Kalibr's 2 bits), and raw cv::findChessboardCornersSB / classic +
+// cornerSubPix, on the same rendered images at 752x480 and 1280x1024 (Kalibr
+// AprilGrid 6x6 and a 9x6 checkerboard, noise sigma 2, blur sigma 0.6), plus
+// the real EuRoC AprilGrid images. Single thread, one detector object per
+// method, timing excludes rendering and image reading.
+//
+//   build/bench_detection [--views N] [--euroc DIR]
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "rigcal/detection/aprilgrid_detector.h"
+#include "rigcal/detection/checkerboard_detector.h"
+#include "rigcal/util/random.h"
+#include "synthetic_board.h"
+
+namespace {
+
+using rigcal::Board;
+using Corners = std::map<int, Eigen::Vector2d>;  // corner id -> pixel
+using DetectFn = std::function<Corners(const cv::Mat&)>;
+
+struct Image {
+  cv::Mat gray;
+  Corners truth;      // corners on the image
+  Corners expected;   // corners of fully visible tags / boards
+};
+
+struct Stats {
+  long expected = 0, found = 0, wrong = 0, matched = 0;
+  double sum_sq = 0, seconds = 0;
+  int images = 0;
+};
+
+Stats Run(const DetectFn& fn, const std::vector<Image>& images) {
+  Stats s;
+  for (const Image& im : images) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Corners got = fn(im.gray);
+    s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++s.images;
+    for (const auto& [id, p] : im.expected) {
+      ++s.expected;
+      s.found += got.count(id);
+    }
+    for (const auto& [id, p] : got) {
+      auto it = im.truth.find(id);
+      const double e = it == im.truth.end() ? 1e9 : (p - it->second).norm();
+      if (e > 3.0) {
+        ++s.wrong;
+      } else {
+        ++s.matched;
+        s.sum_sq += e * e;
+      }
+    }
+  }
+  return s;
+}
+
+void Print(const char* name, const Stats& s) {
+  std::printf("  %-44s %7.1f%% %6ld %8.4f %9.1f %8.2f\n", name, 100.0 * s.found / std::max(1L, s.expected),
+              s.wrong, s.matched ? std::sqrt(s.sum_sq / s.matched) : 0.0, s.images / s.seconds,
+              1e3 * s.seconds / s.images);
+}
+
+std::vector<Image> Render(const Board& board, int width, int height, int views, uint64_t seed) {
+  std::vector<Image> out;
+  rigcal::Random rng(seed);
+  const double scale = width / 752.0;
+  for (int i = 0; i < views; ++i) {
+    rigcal::testing::SyntheticView v;
+    v.width = width;
+    v.height = height;
+    v.focal_px = 460.0 * scale;
+    v.blur_sigma_px = 0.6;
+    v.noise_sigma = 2.0;
+    v.seed = static_cast<unsigned>(seed + i);
+    v.supersampling = 4;
+    const double d = board.IsAprilGrid() ? rng.Uniform(0.8, 1.8) : rng.Uniform(0.4, 0.8);
+    rigcal::testing::LookAtBoard(board, d, rng.Uniform(0, 50), rng.Uniform(0, 360), rng.Uniform(0, 360) + 7, &v);
+    const auto img = rigcal::testing::RenderBoard(board, v);
+    Image im;
+    im.gray = img.gray;
+    for (const auto& [id, p] : img.corners)
+      if (p.x() >= 0 && p.y() >= 0 && p.x() <= width - 1 && p.y() <= height - 1) im.truth[id] = p;
+    if (board.IsAprilGrid()) {
+      for (int tag : rigcal::testing::FullyVisibleTags(board, img, 0.0, width, height))
+        for (int c : board.TagCornerIds(tag)) im.expected[c] = img.corners.at(c);
+    } else if (im.truth.size() == board.corners().size()) {
+      im.expected = im.truth;
+    }
+    out.push_back(std::move(im));
+  }
+  return out;
+}
+
+// apriltag 3 through its C API, as a peer (stock family, or border widened).
+class Apriltag3 {
+ public:
+  explicit Apriltag3(bool widen) {
+    family_ = tag36h11_create();
+    if (widen) {
+      family_->width_at_border += 2;
+      family_->total_width += 2;
+      for (uint32_t i = 0; i < family_->nbits; ++i) {
+        family_->bit_x[i] += 1;
+        family_->bit_y[i] += 1;
+      }
+    }
+    td_ = apriltag_detector_create();
+    td_->nthreads = 1;
+    td_->quad_decimate = 2.0;
+    apriltag_detector_add_family(td_, family_);
+  }
+  ~Apriltag3() {
+    apriltag_detector_destroy(td_);
+    tag36h11_destroy(family_);
+  }
+  Corners Detect(const cv::Mat& gray) {
+    image_u8_t im{gray.cols, gray.rows, static_cast<int32_t>(gray.step), gray.data};
+    zarray_t* dets = apriltag_detector_detect(td_, &im);
+    Corners out;
+    for (int i = 0; i < zarray_size(dets); ++i) {
+      apriltag_detection_t* d;
+      zarray_get(dets, i, &d);
+      if (d->id >= 36) continue;
+      for (int k = 0; k < 4; ++k) out[4 * d->id + k] = Eigen::Vector2d(d->p[k][0] - 0.5, d->p[k][1] - 0.5);
+    }
+    apriltag_detections_destroy(dets);
+    return out;
+  }
+
+ private:
+  apriltag_family_t* family_;
+  apriltag_detector_t* td_;
+};
+
+Corners Aruco(const cv::Mat& gray, const cv::Ptr<cv::aruco::Dictionary>& dict,
+              const cv::Ptr<cv::aruco::DetectorParameters>& params) {
+  std::vector<std::vector<cv::Point2f>> quads;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(gray, dict, quads, ids, params);
+  Corners out;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] >= 36) continue;
+    // aruco: top-left, top-right, bottom-right, bottom-left of the printed marker.
+    // Its DICT_APRILTAG_36h11 codes are stored turned by 180° against
+    // apriltag's, so corner j maps to AprilGrid corner k = (5 - j) % 4
+    // (found by matching against the renders' truth).
+    for (int j = 0; j < 4; ++j) out[4 * ids[i] + (5 - j) % 4] = Eigen::Vector2d(quads[i][j].x, quads[i][j].y);
+  }
+  return out;
+}
+
+Corners ToCorners(const rigcal::DetectionResult& r) {
+  Corners out;
+  for (const auto& b : r.boards)
+    for (const auto& c : b.corners) out[c.corner_id] = c.pixel;
+  return out;
+}
+
+// Raw OpenCV checkerboard corners, ids by OpenCV's order made canonical by
+// the nearest truth ordering (a favour to the peer: its 180° flips are not counted).
+Corners OrderLike(const std::vector<cv::Point2f>& pts, int cols, int rows, const Corners& truth) {
+  Corners best;
+  double best_err = 1e18;
+  for (int flip = 0; flip < 4; ++flip) {
+    Corners c;
+    double err = 0;
+    for (int r = 0; r < rows; ++r) {
+      for (int k = 0; k < cols; ++k) {
+        const int rr = flip & 1 ? rows - 1 - r : r, kk = flip & 2 ? cols - 1 - k : k;
+        const int id = rr * cols + kk;
+        c[id] = Eigen::Vector2d(pts[r * cols + k].x, pts[r * cols + k].y);
+        auto it = truth.find(id);
+        if (it != truth.end()) err += (c[id] - it->second).norm();
+      }
+    }
+    if (err < best_err) {
+      best_err = err;
+      best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int views = 30;
+  std::string euroc = std::string(RIGCAL_SHARED_DATA_DIR) + "/euroc_cam_april/images";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--euroc")) euroc = argv[i + 1];
+  }
+  rigcal::AprilGridParams ap;
+  const rigcal::TargetSet grid({rigcal::MakeAprilGrid(ap)});
+  rigcal::CheckerboardParams cp;
+  cp.cols = 9;
+  cp.rows = 6;
+  const rigcal::TargetSet checker({rigcal::MakeCheckerboard(cp)});
+
+  rigcal::AprilGridDetector rigcal_grid(grid, rigcal::AprilGridDetectorOptions());
+  rigcal::CheckerboardDetector rigcal_checker(checker, rigcal::CheckerboardDetectorOptions());
+  Apriltag3 stock(false), widened(true);
+  auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+  auto params = cv::aruco::DetectorParameters::create();
+  params->markerBorderBits = 2;
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+
+  std::printf("rigcal detection benchmark: %d rendered views per set (noise 2, blur 0.6), 1 thread\n", views);
+  std::printf("  %-44s %8s %6s %8s %9s %8s\n", "method", "recall", "wrong", "RMS px", "images/s", "ms/img");
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{752, 480}, {1280, 1024}}) {
+    const auto images = Render(grid.board(0), w, h, views, 1000 + w);
+    std::printf("Kalibr AprilGrid 6x6, %dx%d (recall over corners of fully visible tags)\n", w, h);
+    Print("rigcal AprilGridDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_grid.Detect(g)); }, images));
+    Print("OpenCV aruco (36h11, borderBits 2, subpix)", Run([&](const cv::Mat& g) { return Aruco(g, dict, params); }, images));
+    Print("apriltag 3, stock tag36h11", Run([&](const cv::Mat& g) { return stock.Detect(g); }, images));
+    Print("apriltag 3, tag36h11 border widened to 2", Run([&](const cv::Mat& g) { return widened.Detect(g); }, images));
+
+    const auto boards = Render(checker.board(0), w, h, views, 2000 + w);
+    std::printf("Checkerboard 9x6, %dx%d\n", w, h);
+    Print("rigcal CheckerboardDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_checker.Detect(g)); }, boards));
+    std::map<const cv::Mat*, const Image*> truth_of;
+    for (const auto& im : boards) truth_of[&im.gray] = &im;
+    Print("raw findChessboardCornersSB", Run([&](const cv::Mat& g) {
+            std::vector<cv::Point2f> pts;
+            if (!cv::findChessboardCornersSB(g, cv::Size(9, 6), pts)) return Corners();
+            return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
+          }, boards));
+    Print("findChessboardCorners + cornerSubPix", Run([&](const cv::Mat& g) {
+            std::vector<cv::Point2f> pts;
+            if (!cv::findChessboardCorners(g, cv::Size(9, 6), pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+              return Corners();
+            cv::cornerSubPix(g, pts, cv::Size(5, 5), cv::Size(-1, -1),
+                             cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
+            return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
+          }, boards));
+  }
+  if (std::filesystem::is_directory(euroc)) {
+    std::printf("Real EuRoC images (%s): tags found of 36 fully visible, per image\n", euroc.c_str());
+    for (const auto& e : std::filesystem::directory_iterator(euroc)) {
+      const cv::Mat g = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
+      auto tags = [](const Corners& c) { return static_cast<int>(c.size() / 4); };
+      std::printf("  %-36s rigcal %2d  aruco %2d  apriltag3 %2d  apriltag3-widened %2d\n",
+                  e.path().filename().string().c_str(), tags(ToCorners(rigcal_grid.Detect(g))),
+                  tags(Aruco(g, dict, params)), tags(stock.Detect(g)), tags(widened.Detect(g)));
+    }
+  }
+  return 0;
+}
