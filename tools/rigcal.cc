@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "rigcal/cli/command.h"
+#include "rigcal/cli/calibrate_command.h"
 #include "rigcal/cli/commands.h"
+#include "rigcal/cli/detect_command.h"
 #include "rigcal/cli/render_command.h"
 
 namespace {
@@ -22,8 +24,10 @@ const std::vector<Command>& Commands() {
       {"inspect", "list a dataset's cameras, frames and target; report missing frames",
        rigcal::cli::RunInspect},
       {"board", "print a target.yaml's boards and their corner coordinates", rigcal::cli::RunBoard},
-      {"calibrate", "calibrate a camera rig from a dataset folder (Models A, B, C compared)", {}},
-      {"detect", "detect AprilGrid / AprilTag / checkerboard corners in a dataset", {}},
+      {"calibrate", "calibrate a camera rig from a dataset folder (Models A, B, C compared)",
+       rigcal::cli::RunCalibrate},
+      {"detect", "detect AprilGrid / AprilTag / checkerboard corners in a dataset",
+       rigcal::cli::RunDetect},
       {"render", "render a synthetic dataset with ground truth from a scene file",
        rigcal::cli::RunRender},
       {"simulate", "Monte Carlo of the paper's three models (its Fig. 4)", {}},

@@ -1,4 +1,6 @@
 rigcal_add_library(cli
-  SRCS command.cc inspect_command.cc board_command.cc render_command.cc
-  DEPS rigcal_render rigcal_io rigcal_board rigcal_util
-  PRIVATE_DEPS CLI11::CLI11)
+  SRCS command.cc inspect_command.cc board_command.cc render_command.cc detect_command.cc
+       calibrate_command.cc
+  DEPS rigcal_calibration rigcal_render rigcal_detection rigcal_report rigcal_io rigcal_board
+       rigcal_util CLI11::CLI11
+  PRIVATE_DEPS ${OpenCV_LIBS})

@@ -1,0 +1,72 @@
+// The calibration pipeline behind `rigcal calibrate`: from every camera's
+// board observations to a CalibrationReport with, for every camera pair
+// cam(n-1) -> cam(n), each of the paper's models that the data allows:
+//   Model A (AX=B):  frames where both cameras see one common board;
+//   Model B (AX=YB): frames where each camera sees its own (static) board;
+//   Model C (AX=XB): both cameras' board odometry (relative motions).
+// Each applicable model is estimated by maximum likelihood, its Table I
+// prediction evaluated on the same data, and one model is recommended.
+//
+// One call, no hidden state: Calibrate(input, options) -> report.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rigcal/board/board.h"
+#include "rigcal/camera/camera.h"
+#include "rigcal/detection/observation.h"
+#include "rigcal/estimation/estimator_options.h"
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/pose/board_odometry.h"
+#include "rigcal/pose/board_pose.h"
+#include "rigcal/pose/intrinsics_calibration.h"
+#include "rigcal/report/calibration_report.h"
+
+namespace rigcal {
+
+struct CalibrateOptions {
+  // 0: every applicable model, recommendation by the numbers (auto).
+  // 'A', 'B' or 'C': estimate every applicable model, but recommend (and
+  // write to camchain.yaml) only this one.
+  char model = 0;
+  // Camera model per camera: one entry applies to all cameras. Ignored for
+  // cameras whose intrinsics are given.
+  std::vector<CameraModelId> camera_models = {CameraModelId::kPinholeRadtan};
+  // Known intrinsics (camchain.yaml), one camera per dataset camera in order.
+  std::optional<Camchain> intrinsics;
+  std::string intrinsics_file;  // for messages
+  IntrinsicsCalibrationOptions intrinsics_options;
+  BoardPoseOptions pose_options;
+  BoardOdometryOptions odometry_options;
+  EstimatorOptions estimator_options;
+  // Table I and the estimator's sigma of |xi| "disagree" beyond this ratio.
+  double prediction_disagreement_factor = 2.0;
+  // A model whose chi2 per degree of freedom exceeds this has its sigmas
+  // inflated by sqrt(chi2/dof) when models are compared (> 1).
+  double chi2_inflation_threshold = 1.5;
+
+  // Throws InputError naming the option and the broken constraint.
+  void Check() const;
+};
+
+struct CalibrationInput {
+  std::string dataset;       // for the report
+  std::string target_file;   // for the report
+  TargetSet targets;
+  // One per camera, in camera order (cam0, cam1, ...); width/height set.
+  std::vector<CameraObservations> cameras;
+  // Notes from earlier stages (skipped images, frames only some cameras have).
+  std::vector<std::string> warnings;
+};
+
+// Runs intrinsics (or takes the given ones), board poses, and every model
+// for every consecutive camera pair. Throws InputError for unusable input
+// (no cameras, a camera that never saw a board, given intrinsics whose
+// resolution disagrees with the images, fewer cameras in the camchain than
+// in the dataset). Data that cannot determine the extrinsics is reported in
+// the result (pairs without a recommendation), not thrown.
+CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOptions& options);
+
+}  // namespace rigcal

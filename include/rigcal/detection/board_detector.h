@@ -1,0 +1,53 @@
+// One entry point for all boards of a target set: reads an image file (or
+// takes an image), runs the AprilGrid and/or checkerboard detector, and
+// reports unreadable images as a status instead of an exception.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+#include "rigcal/board/board.h"
+#include "rigcal/detection/aprilgrid_detector.h"
+#include "rigcal/detection/checkerboard_detector.h"
+#include "rigcal/detection/observation.h"
+
+namespace rigcal {
+
+struct DetectorOptions {
+  AprilGridDetectorOptions aprilgrid;
+  CheckerboardDetectorOptions checkerboard;
+  void Check() const;  // both Check()s
+};
+
+// Reads `path` as an 8-bit grey image (colour is converted). Returns false
+// and says why in `*problem` (e.g. "file is empty", "not a decodable image",
+// "truncated PNG (no IEND chunk)", "truncated JPEG (no end-of-image marker)")
+// for unreadable files. Never throws for file content.
+bool ReadGrayImage(const std::string& path, cv::Mat* gray, std::string* problem);
+
+// Not thread-safe (holds apriltag state): one per thread.
+class BoardDetector {
+ public:
+  // Throws InputError when options fail Check(); CheckError for an empty target set.
+  BoardDetector(const TargetSet& targets, const DetectorOptions& options);
+  ~BoardDetector();
+  BoardDetector(BoardDetector&&) noexcept;
+  BoardDetector& operator=(BoardDetector&&) noexcept;
+
+  // `image`: 8-bit grey or BGR. Results of all boards, sorted by board id.
+  DetectionResult Detect(const cv::Mat& image);
+
+  // Reads and detects. Status kImageUnreadable (with the reason as the only
+  // warning) when ReadGrayImage fails or, with expected_width/height > 0,
+  // when the image has another size.
+  DetectionResult DetectFile(const std::string& path, int expected_width = 0, int expected_height = 0,
+                             cv::Mat* gray_out = nullptr);
+
+ private:
+  std::unique_ptr<AprilGridDetector> aprilgrid_;
+  std::unique_ptr<CheckerboardDetector> checkerboard_;
+};
+
+}  // namespace rigcal

@@ -1,0 +1,92 @@
+// Board odometry: a camera's relative motions between frames from its board
+// poses, for Model C (AX=XB).
+//
+// With P(f) = T_board_cam(f) (the camera's pose in the board frame at frame f,
+// the paper's P_wa), the motion from frame `from` to frame `to` is
+//   M_c'c = P(from)^-1 P(to) = T_cam(from)_cam(to)
+// (camera at `to` expressed in the camera at `from`, estimation/measurements.h).
+// Covariance (left perturbation [omega; v], rad and m): with P = Exp(n_P) P^,
+//   n_M = Ad(P^(from)^-1) (n_P(to) - n_P(from)),
+// so motions sharing a frame are correlated. The joint 6K x 6K covariance of a
+// camera's K motions is D S D^T (S block-diagonal of the pose covariances,
+// poses of different frames assumed independent) and is what
+// MotionJointCovariance carries to EstimateModelC. It is positive definite
+// only if the frame pairs form no cycle: both selections below give a forest.
+//
+// Caveat: poses computed with intrinsics calibrated from the same frames are
+// also correlated through the intrinsics; that correlation is not modelled.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rigcal/estimation/measurements.h"
+#include "rigcal/pose/board_pose.h"
+
+namespace rigcal {
+
+enum class MotionPairSelection {
+  // Each frame with the next frame that has a usable pose (K = N - 1, a chain).
+  kConsecutive,
+  // The maximum spanning tree of the frames with edge weight theta (the
+  // motion's rotation magnitude; both cameras' summed for pairs): the N - 1
+  // motions with the largest total rotation that form no cycle. The paper's
+  // analysis (Sec. IV) is that large theta makes Model C accurate.
+  kLargeRotation,
+};
+// "consecutive", "large-rotation".
+const char* MotionPairSelectionName(MotionPairSelection selection);
+
+struct BoardOdometryOptions {
+  MotionPairSelection selection = MotionPairSelection::kConsecutive;
+  // Motions rotating less than this are dropped (radians, >= 0, < pi). With
+  // kConsecutive this breaks the chain; with kLargeRotation edges below it
+  // are not considered.
+  double min_rotation_rad = 0.0;
+
+  // Throws InputError (field = the member's name) for a value out of range.
+  void Check() const;
+};
+
+// One camera's relative motions.
+struct CameraMotions {
+  // motions[k]: M_c'c from frame_pairs[k].first to frame_pairs[k].second, with cov.
+  std::vector<PoseWithCovariance> motions;
+  std::vector<std::pair<std::string, std::string>> frame_pairs;
+  // 6K x 6K joint covariance of the stacked motion noises (see above).
+  Eigen::MatrixXd joint_cov;
+};
+
+// Chooses frame pairs (indices into the poses' order) by `options` from the
+// camera poses P(f) = T_board_cam given as `poses_a` (and optionally `poses_b`,
+// empty or of the same length, whose angles are added to the weights). Pairs
+// are (from, to) with from < to. Exposed for tests and tools.
+std::vector<std::pair<int, int>> SelectMotionPairs(const std::vector<Rigid3>& poses_a,
+                                                   const std::vector<Rigid3>& poses_b,
+                                                   const BoardOdometryOptions& options);
+
+// Motions of the frame pairs `pairs` (indices into `poses`, each
+// P(f) = T_board_cam with covariance) with their joint covariance.
+CameraMotions MotionsFromBoardPoses(const std::vector<PoseWithCovariance>& poses,
+                                    const std::vector<std::pair<int, int>>& pairs);
+
+// One camera's board odometry on `board_id`: its usable poses in frame order
+// (NaturalLess), pairs chosen by `options`.
+CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
+                                   const BoardOdometryOptions& options = BoardOdometryOptions());
+
+// Model C input for a camera pair: the frames where camera a has a usable
+// pose of board_a AND camera b one of board_b (the boards may differ), pairs
+// chosen once for both cameras, motions and joint covariances filled.
+// MotionPair::from / to are indices into `frame_ids`.
+struct ModelCInput {
+  std::vector<MotionPair> motions;
+  MotionJointCovariance joint;
+  std::vector<std::string> frame_ids;
+};
+ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
+                            int board_b,
+                            const BoardOdometryOptions& options = BoardOdometryOptions());
+
+}  // namespace rigcal

@@ -1,0 +1,157 @@
+// Board poses: for one camera, frame and board, the transform T_cam_board
+// (maps board points into the camera frame: p_cam = T_cam_board * p_board),
+// estimated from the detected corners with a known camera, with its 6x6
+// covariance, reprojection RMS and a quality flag.
+//
+// Direction: rigcal stores T_cam_board (what PnP estimates). The estimators of
+// Models A/B/C take the camera's pose in the board frame, T_board_cam (the
+// paper's P_wa with w = the board); BoardPose::BoardFromCam() gives it with the
+// covariance transported (covariance_propagation.h).
+//
+// Covariance: over the tangent [omega; v] (radians, then metres) of a LEFT
+// perturbation, T_cam_board = ExpSE3(delta) * T^_cam_board (CONVENTIONS.md),
+// i.e. delta is expressed in the camera frame. First order:
+//   cov = (sum_i J_i^T W_i J_i)^-1,  J_i = d r_i / d delta = Dpi(p_i) [ -hat(p_i)  I ],
+// p_i = T^_cam_board * point_in_board, W_i = I / sigma_i^2 with the pixel noise sigma_i
+// of PixelNoiseModel.
+//
+// Algorithm: undistort the corners to the normalised plane, planar PnP
+// (OpenCV IPPE, the better of its two solutions), then Ceres Levenberg-Marquardt
+// on the pixel residuals through the camera model (BoardReprojectionError).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rigcal/camera/camera.h"
+#include "rigcal/detection/observation.h"
+#include "rigcal/estimation/measurements.h"
+#include "rigcal/geometry/rigid3.h"
+
+namespace rigcal {
+
+// Where the pixel noise sigma that scales a pose covariance comes from.
+enum class PixelNoiseModel {
+  // sigma^2 = sum_i |r_i|^2 / (2N - 6) of the pose's own fit (N corners): the
+  // measured scatter, including model and print errors the detector ignores.
+  kResiduals,
+  // Each corner's CornerObservation::sigma_px (the detector's estimate); the
+  // refinement is then weighted by 1 / sigma_px^2 as well.
+  kDetectorSigma,
+  // BoardPoseOptions::fixed_sigma_px for every corner.
+  kFixed,
+};
+// "residuals", "detector", "fixed".
+const char* PixelNoiseModelName(PixelNoiseModel model);
+
+struct BoardPoseOptions {
+  // Fewer corners than this: no pose (kTooFewCorners). >= 4.
+  int min_corners = 6;
+  PixelNoiseModel noise_model = PixelNoiseModel::kResiduals;
+  // Pixel sigma of PixelNoiseModel::kFixed, pixels, > 0.
+  double fixed_sigma_px = 0.2;
+  // Lower bound on the sigma of kResiduals, pixels, >= 0. Sub-pixel corner
+  // fits have systematic errors of about 0.01 px (test_images/README.md) that
+  // are correlated between neighbouring corners: the pose fit absorbs them, so
+  // they hardly show in the residuals but do move the pose. Measured on the
+  // rendered stereo sets (corner RMS ~0.011 px, residual sigma 0.008-0.010
+  // px): NEES 6.7-13.8 per camera without the floor, 5.3 and 6.5 per set with
+  // it (the value was chosen on those sets). Inactive on real data (0.1-0.3 px).
+  double min_residual_sigma_px = 0.011;
+  // Ill-conditioned (kIllConditioned) when the ratio of the largest to the
+  // smallest singular value of the Jacobian, with its translation columns
+  // multiplied by the board's mean depth (so both halves are in radians),
+  // exceeds this. > 1. (Measured: 37-60 for a full AprilGrid at ~1 m, synthetic
+  // and EuRoC; ~870 for a single tag's four corners at 6 m.)
+  double max_condition_number = 500.0;
+  // kHighResidual when the reprojection RMS exceeds this, pixels, > 0.
+  double max_rms_px = 3.0;
+  // Levenberg-Marquardt iterations of the refinement, >= 1.
+  int max_iterations = 50;
+
+  // Throws InputError (field = the member's name) naming the value and the
+  // broken constraint.
+  void Check() const;
+};
+
+enum class BoardPoseQuality {
+  kOk,
+  kTooFewCorners,    // fewer than min_corners: no pose
+  kFailed,           // PnP or the refinement failed (e.g. corners behind the camera): no pose
+  kIllConditioned,   // pose and cov given, but some direction is barely determined
+  kHighResidual,     // pose and cov given, RMS > max_rms_px: wrong correspondences or intrinsics
+  kFlipped,          // board seen from the side opposite to the camera's other views of it
+                     // (mirrored corner order); set by EstimateBoardPoses
+};
+// "ok", "too few corners", "failed", "ill-conditioned", "high residual", "flipped".
+const char* BoardPoseQualityName(BoardPoseQuality quality);
+
+struct BoardPose {
+  std::string frame_id;  // FrameObservations::frame_id
+  int board_id = 0;
+  // Maps board points into the camera frame. Identity when there is no pose.
+  Rigid3 T_cam_board;
+  // 6x6 left-perturbation covariance of T_cam_board over [omega; v] (rad, m),
+  // see the file comment. Zero when there is no pose.
+  Matrix6d cov = Matrix6d::Zero();
+  int num_corners = 0;
+  // sqrt(sum_i |r_i|^2 / N), pixels: the RMS of the corners' reprojection
+  // error vectors (the definition of cv::calibrateCamera's return value).
+  double rms_px = 0.0;
+  // The pixel sigma that scaled `cov` (for kDetectorSigma: the RMS of the corners' sigma_px).
+  double sigma_px = 0.0;
+  // Singular-value ratio of the depth-scaled Jacobian (see max_condition_number).
+  double condition_number = 0.0;
+  BoardPoseQuality quality = BoardPoseQuality::kFailed;
+  std::string message;  // why the quality is not kOk
+
+  // A pose and covariance exist (every quality except kTooFewCorners, kFailed).
+  bool HasPose() const;
+  // Usable for calibration: quality kOk.
+  bool IsUsable() const { return quality == BoardPoseQuality::kOk; }
+  // {T_cam_board, cov}.
+  PoseWithCovariance CamFromBoard() const { return {T_cam_board, cov}; }
+  // {T_board_cam, its covariance}: the camera's pose in the board frame (the
+  // paper's P_wa, w = board), cov = Ad(T_board_cam) cov Ad(T_board_cam)^T, the
+  // left-perturbation covariance in the board frame.
+  PoseWithCovariance BoardFromCam() const;
+};
+
+// Estimates T_cam_board from one board observation with the known `camera`.
+// `initial`, if given, replaces the PnP initialisation. Expected failures
+// are reported in the result's quality; throws CheckError when options.Check()
+// fails or the camera is invalid.
+BoardPose EstimateBoardPose(const Camera& camera, const BoardObservation& observation,
+                            const BoardPoseOptions& options = BoardPoseOptions(),
+                            const Rigid3* initial = nullptr);
+
+// Every board pose of one camera.
+struct CameraBoardPoses {
+  std::string camera_name;
+  // One per (frame, board) observed, in the order of the input frames and boards.
+  std::vector<BoardPose> poses;
+
+  int NumUsable() const;
+  // Pooled RMS of the usable poses, pixels (sqrt of the total squared error
+  // over the total number of corners); 0 when none.
+  double RmsPx() const;
+  // The pose of `board_id` in `frame_id`, or nullptr.
+  const BoardPose* Find(const std::string& frame_id, int board_id) const;
+  // One line per non-usable pose and a summary line.
+  std::string BriefReport() const;
+};
+
+// EstimateBoardPose for every frame and board of `observations`. Afterwards,
+// per board, the poses whose board normal points the other way from the
+// majority's (the board's +z seen from the back, as a mirrored corner order
+// produces: it fits the corners exactly but is the wrong pose) are flagged
+// kFlipped.
+CameraBoardPoses EstimateBoardPoses(const Camera& camera, const CameraObservations& observations,
+                                    const BoardPoseOptions& options = BoardPoseOptions());
+
+// Normalised estimation error squared of `estimate` against the true
+// T_cam_board: e^T cov^-1 e with e = LogSE3(T_est * T_true^-1) (the left
+// perturbation). Its mean over many poses is 6 when the covariances are right.
+double BoardPoseNees(const BoardPose& estimate, const Rigid3& T_cam_board_true);
+
+}  // namespace rigcal

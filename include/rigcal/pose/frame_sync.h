@@ -1,0 +1,56 @@
+// Frame synchronisation across cameras by frame id (the image stem,
+// CONVENTIONS.md), and pairing of two cameras' board poses by frame for the
+// estimators (estimation/measurements.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rigcal/detection/observation.h"
+#include "rigcal/estimation/measurements.h"
+#include "rigcal/pose/board_pose.h"
+
+namespace rigcal {
+
+// What one camera has of one frame.
+enum class FrameState {
+  kMissing,   // no image with this frame id
+  kNoBoard,   // image present, no board detected (or unreadable)
+  kObserved,  // at least one board observed
+};
+
+struct FrameSynchronization {
+  std::vector<std::string> camera_names;
+  // Union of every camera's frame ids, sorted numeric-aware (NaturalLess).
+  std::vector<std::string> frame_ids;
+  // state[f][c]: camera c's state in frame frame_ids[f].
+  std::vector<std::vector<FrameState>> state;
+  // frame_index[f][c]: index into cameras[c].frames, or -1 when kMissing.
+  std::vector<std::vector<int>> frame_index;
+
+  // Frames every camera has an image of / has observed a board in.
+  std::vector<std::string> CompleteFrameIds() const;
+  std::vector<std::string> ObservedByAllFrameIds() const;
+  // Frames that some camera lacks (kMissing) while another has them.
+  std::vector<std::string> PartialFrameIds() const;
+  // Multi-line report: counts, and per camera the frames it lacks and the
+  // frames where it saw no board (the first `max_listed` ids of each).
+  std::string Report(int max_listed = 10) const;
+};
+
+// Matches frames across `cameras` by FrameObservations::frame_id. A camera
+// listing one frame id twice keeps the first (CheckError would be harsher on
+// files that rigcal did not write).
+FrameSynchronization SynchronizeFrames(const std::vector<CameraObservations>& cameras);
+
+// Pairs usable board poses of two cameras by frame id, in NaturalLess frame
+// order: PosePair{a = T_board_a_cam_a, b = T_board_b_cam_b} with the
+// transported covariances (BoardPose::BoardFromCam), for Model A (board_a ==
+// board_b) or Model B (each camera its own board). PosePair::frame is the
+// index into *frame_ids (filled when not null). Poses that are not
+// IsUsable() are left out.
+std::vector<PosePair> MakePosePairs(const CameraBoardPoses& a, int board_a,
+                                    const CameraBoardPoses& b, int board_b,
+                                    std::vector<std::string>* frame_ids = nullptr);
+
+}  // namespace rigcal

@@ -1,0 +1,174 @@
+#include "rigcal/calibration/calibrate.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "pair_models.h"
+#include "rigcal/pose/frame_sync.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+int CountBoardObservations(const CameraObservations& c) {
+  int n = 0;
+  for (const FrameObservations& f : c.frames) n += static_cast<int>(f.result.boards.size());
+  return n;
+}
+
+// Given intrinsics for camera `index`, checked against the images.
+Camera GivenCamera(const CalibrateOptions& options, const CameraObservations& obs, int index) {
+  const Camchain& chain = *options.intrinsics;
+  const std::string cam = "cam" + std::to_string(index);
+  if (index >= static_cast<int>(chain.cameras.size())) {
+    throw InputError(options.intrinsics_file, cam,
+                     "is missing: the dataset has more cameras than the camchain (" +
+                         std::to_string(chain.cameras.size()) +
+                         "); give intrinsics for every camera or none");
+  }
+  const Camera camera = ToCamera(chain.cameras[index].intrinsics, options.intrinsics_file);
+  if (obs.width > 0 && (camera.width != obs.width || camera.height != obs.height)) {
+    throw InputError(options.intrinsics_file, cam + ".resolution",
+                     "is [" + std::to_string(camera.width) + ", " +
+                         std::to_string(camera.height) + "] but " + obs.camera_name +
+                         "'s images are " + std::to_string(obs.width) + "x" +
+                         std::to_string(obs.height) +
+                         "; use the camchain made for these images");
+  }
+  return camera;
+}
+
+// Residuals and corner pixels of the usable poses, subsampled for the plots.
+void FillPlotData(const Camera& camera, const CameraObservations& obs,
+                  const CameraBoardPoses& poses, const TargetSet& targets, CameraReport* out) {
+  (void)targets;
+  constexpr size_t kMaxPoints = 4000;
+  size_t total = 0;
+  for (const FrameObservations& f : obs.frames) {
+    for (const BoardObservation& b : f.result.boards) total += b.corners.size();
+  }
+  const size_t step = std::max<size_t>(1, total / kMaxPoints);
+  size_t k = 0;
+  for (const FrameObservations& f : obs.frames) {
+    for (const BoardObservation& b : f.result.boards) {
+      const BoardPose* pose = poses.Find(f.frame_id, b.board_id);
+      for (const CornerObservation& c : b.corners) {
+        if (k++ % step != 0) continue;
+        out->corner_pixels.push_back(c.pixel);
+        if (pose == nullptr || !pose->IsUsable()) continue;
+        Eigen::Vector2d predicted;
+        if (camera.Project(pose->T_cam_board * c.point_in_board, &predicted)) {
+          out->residuals.push_back(c.pixel - predicted);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void CalibrateOptions::Check() const {
+  if (model != 0 && model != 'A' && model != 'B' && model != 'C') {
+    throw InputError("", "--model", std::string("is '") + model + "'; expected auto, A, B or C");
+  }
+  if (camera_models.empty()) {
+    throw InputError("", "--models", "is empty; expected pinhole-radtan or pinhole-equi");
+  }
+  if (!(prediction_disagreement_factor > 1.0)) {
+    throw InputError("", "prediction_disagreement_factor", "must be > 1");
+  }
+  if (!(chi2_inflation_threshold >= 1.0)) {
+    throw InputError("", "chi2_inflation_threshold", "must be >= 1");
+  }
+  intrinsics_options.Check();
+  pose_options.Check();
+  odometry_options.Check();
+  estimator_options.Check();
+}
+
+CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOptions& options) {
+  options.Check();
+  const int n = static_cast<int>(input.cameras.size());
+  if (n < 2) {
+    throw InputError(input.dataset, "",
+                     "has " + std::to_string(n) +
+                         " camera(s); extrinsic calibration needs at least two");
+  }
+  if (options.camera_models.size() != 1 && static_cast<int>(options.camera_models.size()) != n) {
+    throw InputError("", "--models",
+                     "names " + std::to_string(options.camera_models.size()) +
+                         " models for " + std::to_string(n) + " cameras; give one or one per camera");
+  }
+  CalibrationReport report;
+  report.dataset = input.dataset;
+  report.target_file = input.target_file;
+  report.warnings = input.warnings;
+
+  const Clock::time_point t_intrinsics = Clock::now();
+  std::vector<CameraBoardPoses> poses(n);
+  for (int i = 0; i < n; ++i) {
+    const CameraObservations& obs = input.cameras[i];
+    if (CountBoardObservations(obs) == 0) {
+      throw InputError(input.dataset, obs.camera_name,
+                       "no board was detected in any of its " + std::to_string(obs.frames.size()) +
+                           " images; check that the target file describes the printed board "
+                           "(rigcal board TARGET.yaml) and that the board is in view");
+    }
+    CameraReport cam;
+    cam.name = obs.camera_name;
+    cam.num_images = static_cast<int>(obs.frames.size());
+    if (options.intrinsics) {
+      cam.camera = GivenCamera(options, obs, i);
+      cam.intrinsics_given = true;
+      poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+      for (const BoardPose& p : poses[i].poses) {
+        if (!p.IsUsable()) {
+          cam.rejected_frames.push_back(p.frame_id + ": " + BoardPoseQualityName(p.quality) +
+                                        (p.message.empty() ? "" : " (" + p.message + ")"));
+        }
+      }
+    } else {
+      const CameraModelId model =
+          options.camera_models.size() == 1 ? options.camera_models[0] : options.camera_models[i];
+      const IntrinsicsCalibrationResult r =
+          CalibrateIntrinsics(model, obs, options.intrinsics_options);
+      if (!r.success) {
+        report.warnings.push_back(obs.camera_name + ": intrinsics calibration failed: " +
+                                  r.message);
+        cam.camera = r.initial_camera;
+        report.cameras.push_back(cam);
+        continue;
+      }
+      cam.camera = r.camera;
+      const Eigen::VectorXd sd = r.StdDev();
+      cam.params_sigma.assign(sd.data(), sd.data() + sd.size());
+      for (const RejectedFrame& f : r.rejected) cam.rejected_frames.push_back(f.frame_id + ": " + f.reason);
+      // Board poses of every frame with the calibrated intrinsics (the
+      // rejected frames come out flagged and are not used).
+      poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+    }
+    poses[i].camera_name = obs.camera_name;
+    cam.reprojection_rms_px = poses[i].RmsPx();
+    cam.num_frames_used = poses[i].NumUsable();
+    for (const BoardPose& p : poses[i].poses) cam.num_corners += p.IsUsable() ? p.num_corners : 0;
+    FillPlotData(cam.camera, obs, poses[i], input.targets, &cam);
+    report.cameras.push_back(cam);
+  }
+  report.times.intrinsics_s = SecondsSince(t_intrinsics);
+
+  const Clock::time_point t_extrinsics = Clock::now();
+  for (int i = 0; i + 1 < n; ++i) {
+    report.pairs.push_back(
+        internal::CalibratePair(input.targets, poses[i], poses[i + 1], i, i + 1, options));
+  }
+  report.times.extrinsics_s = SecondsSince(t_extrinsics);
+  return report;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,121 @@
+// Model recommendation from the measured numbers, with the paper's rule of
+// thumb (A where available; C when rotations exceed ~60 deg; B avoided) as
+// context in the text.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "pair_models.h"
+#include "rigcal/geometry/covariance_propagation.h"
+
+namespace rigcal::internal {
+namespace {
+
+std::string Mm(double metres) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3f mm", 1e3 * metres);
+  return buf;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Candidate {
+  char model;
+  double sigma_t;    // standard deviation of the translation vector (sqrt trace), m
+  double inflation;  // sqrt(chi2/dof) when applied, else 1
+  bool weak;
+};
+
+}  // namespace
+
+void Recommend(const CalibrateOptions& options, PairReport* pair) {
+  std::vector<Candidate> candidates;
+  for (ModelReport& m : pair->models) {
+    if (m.status != ModelStatus::kOk) continue;
+    const EstimationResult& e = m.estimate;
+    const double sigma_t = std::sqrt(TranslationCovariance(e.T_a_b, e.cov).trace());
+    const double chi2 = e.chi2_per_dof;
+    const double inflation =
+        (std::isfinite(chi2) && chi2 > options.chi2_inflation_threshold) ? std::sqrt(chi2) : 1.0;
+    candidates.push_back({m.model, sigma_t, inflation, e.observability.num_weak > 0});
+    // Table I beside the estimator.
+    const double pred = m.prediction.sigma_xi_norm, est = e.sigma_xi_norm;
+    if (std::isfinite(pred) && std::isfinite(est) && pred > 0 && est > 0) {
+      const double ratio = pred / est;
+      if (ratio > options.prediction_disagreement_factor ||
+          ratio < 1.0 / options.prediction_disagreement_factor) {
+        char buf[512];
+        std::snprintf(buf, sizeof(buf),
+                      "Model %c: Table I (%s) predicts sigma|xi| = %s, the estimator's "
+                      "covariance gives %s (ratio %.2f). Table I is a first-order, "
+                      "correlation-free analysis%s; the estimator's covariance uses every "
+                      "measurement's full 6x6 covariance.",
+                      m.model, m.prediction.equation.c_str(), Mm(pred).c_str(),
+                      Mm(est).c_str(), ratio,
+                      m.model == 'A'   ? " that also drops the direction noise of the translations"
+                      : m.model == 'C' ? " whose triangle geometry assumes rotation axes "
+                                         "perpendicular to xi"
+                                       : " that also assumes Sigma_psi = Sigma_theta / 4");
+        pair->notes.push_back(buf);
+      }
+    }
+  }
+  std::string figures;
+  for (const Candidate& c : candidates) {
+    figures += (figures.empty() ? "" : ", ") + std::string(1, c.model) + " " +
+               Mm(c.sigma_t * c.inflation) + (c.inflation > 1.0 ? " (inflated by chi2)" : "") +
+               (c.weak ? " (weak direction)" : "");
+  }
+  if (options.model != 0) {
+    const ModelReport* m = pair->Model(options.model);
+    if (m != nullptr && m->status == ModelStatus::kOk) {
+      pair->recommended = options.model;
+      pair->recommendation = std::string("Model ") + options.model + " was requested (--model).";
+    } else {
+      pair->recommendation = std::string("Model ") + options.model +
+                             " was requested (--model) but is " +
+                             (m ? ModelStatusName(m->status) : "not available") +
+                             (m && !m->reason.empty() ? ": " + m->reason : "");
+    }
+    if (!figures.empty()) pair->recommendation += " Translation sigmas: " + figures + ".";
+    return;
+  }
+  // Prefer trustworthy candidates (no weak direction), then the lowest sigma.
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates) {
+    if (best == nullptr || (best->weak && !c.weak) ||
+        (best->weak == c.weak && c.sigma_t * c.inflation < best->sigma_t * best->inflation)) {
+      best = &c;
+    }
+  }
+  if (best == nullptr) {
+    pair->recommendation = "no model is usable with this data; see each model's diagnosis.";
+    return;
+  }
+  pair->recommended = best->model;
+  std::string text = std::string("lowest translation sigma among the usable models (") + figures +
+                     ").";
+  const ModelReport* c = pair->Model('C');
+  const double median_theta_deg =
+      c && !c->theta.empty() ? Median(c->theta) * 180.0 / M_PI : 0.0;
+  if (best->model == 'A') {
+    text += " This agrees with the paper's rule of thumb: Model A wherever a common board is seen.";
+  } else if (best->model == 'C') {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf),
+                  " The paper expects Model C to beat Model A only for rotations above ~60 deg; "
+                  "the median rotation of these motions is %.0f deg.",
+                  median_theta_deg);
+    text += buf;
+  } else {
+    text += " The paper advises against Model B where A or C can be used; here neither gave a "
+            "usable estimate with a lower sigma.";
+  }
+  pair->recommendation = text;
+}
+
+}  // namespace rigcal::internal

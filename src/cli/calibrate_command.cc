@@ -1,0 +1,196 @@
+#include "rigcal/cli/calibrate_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "rigcal/calibration/calibrate.h"
+#include "rigcal/cli/command.h"
+#include "rigcal/detection/dataset_detection.h"
+#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/dataset.h"
+#include "rigcal/io/target_yaml.h"
+#include "rigcal/pose/frame_sync.h"
+#include "rigcal/report/console_summary.h"
+#include "rigcal/report/html_report.h"
+#include "rigcal/report/results_writer.h"
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Creates OUTDIR if needed and proves it writable, before any work is done,
+// so that a bad --out fails fast with nothing written.
+void PrepareOutputFolder(const std::string& out_dir) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir)) {
+    throw InputError(out_dir, "--out",
+                     "cannot create the output folder" + (ec ? " (" + ec.message() + ")" : "") +
+                         "; choose a writable location");
+  }
+  const std::string probe = (fs::path(out_dir) / ".rigcal_write_test").string();
+  WriteFileAtomically(probe, "");
+  fs::remove(probe, ec);
+}
+
+CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::string>& models,
+                             const std::string& motion_pairs, const std::string& intrinsics_path) {
+  CalibrateOptions options;
+  if (model == "auto") {
+    options.model = 0;
+  } else if (model == "A" || model == "B" || model == "C") {
+    options.model = model[0];
+  } else {
+    throw InputError("", "--model", "is '" + model + "'; expected auto, A, B or C");
+  }
+  if (!models.empty()) {
+    options.camera_models.clear();
+    for (const std::string& m : models) options.camera_models.push_back(ParseCameraModelName(m, "", "--models"));
+  }
+  if (motion_pairs == "consecutive") {
+    options.odometry_options.selection = MotionPairSelection::kConsecutive;
+  } else if (motion_pairs == "large-rotation") {
+    options.odometry_options.selection = MotionPairSelection::kLargeRotation;
+  } else {
+    throw InputError("", "--motion-pairs",
+                     "is '" + motion_pairs + "'; expected consecutive or large-rotation");
+  }
+  if (!intrinsics_path.empty()) {
+    options.intrinsics = ReadCamchainYaml(intrinsics_path);
+    options.intrinsics_file = intrinsics_path;
+  }
+  return options;
+}
+
+// The diagnosis line of exit status 3.
+std::string UnobservableMessage(const CalibrationReport& report) {
+  std::string msg = "the data cannot determine the extrinsics";
+  for (const PairReport& p : report.pairs) {
+    if (p.recommended) continue;
+    msg += " of " + report.cameras.at(p.camera_a).name + " -> " +
+           report.cameras.at(p.camera_b).name + ":";
+    bool any = false;
+    for (const ModelReport& m : p.models) {
+      if (m.status == ModelStatus::kNotApplicable) continue;
+      msg += std::string(" Model ") + m.model + " " + ModelStatusName(m.status) +
+             (m.reason.empty() ? "" : " (" + m.reason + ")") + ";";
+      any = true;
+    }
+    if (!any) msg += " no model has data (" + p.recommendation + ");";
+  }
+  for (const std::string& w : report.warnings) {
+    if (w.find("intrinsics calibration failed") != std::string::npos) msg += " " + w + ";";
+  }
+  return msg + " see results.json";
+}
+
+}  // namespace
+
+int RunCalibrate(int argc, char** argv) {
+  CLI::App app(
+      "Calibrate a camera rig: detect boards (or read observations), calibrate or load the\n"
+      "intrinsics, and estimate every camera pair with the paper's Models A (AX=B), B (AX=YB)\n"
+      "and C (AX=XB); compare them, recommend one, write camchain.yaml, results.json,\n"
+      "report.html and OpenCV stereo files to OUTDIR.",
+      "rigcal calibrate");
+  std::string dataset_dir, target_path, intrinsics_path, observations_dir, out_dir;
+  std::string model = "auto", motion_pairs = "consecutive";
+  std::vector<std::string> models;
+  int threads = 0;
+  app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
+  app.add_option("--target", target_path, "target.yaml (default: DATASET/target.yaml)");
+  app.add_option("--intrinsics", intrinsics_path,
+                 "camchain.yaml with known intrinsics for every camera (not calibrated then)");
+  app.add_option("--observations", observations_dir,
+                 "folder of observation CSVs (rigcal detect output) used instead of images");
+  app.add_option("--models", models,
+                 "camera model: pinhole-radtan (default) or pinhole-equi; one for all or one per camera");
+  app.add_option("--model", model, "auto (default), A, B or C: the model to recommend");
+  app.add_option("--motion-pairs", motion_pairs,
+                 "frame pairs for Model C: consecutive (default) or large-rotation");
+  app.add_option("--threads", threads, "detection threads (0: all cores)");
+  app.add_option("--out", out_dir, "output folder (created if missing)")->required();
+  ParseArgs(app, argc, argv);
+  if (threads < 0) throw InputError("", "--threads", "is " + std::to_string(threads) + "; must be >= 0");
+  if (dataset_dir.empty() && observations_dir.empty()) {
+    throw InputError("", "DATASET", "is missing; give a dataset folder or --observations DIR");
+  }
+
+  // Everything that can be checked before the work starts.
+  CalibrateOptions options = MakeOptions(model, models, motion_pairs, intrinsics_path);
+  options.Check();
+  CalibrationInput input;
+  input.dataset = dataset_dir.empty() ? observations_dir : dataset_dir;
+  std::optional<Dataset> dataset;
+  if (!dataset_dir.empty() && observations_dir.empty()) dataset = DiscoverDataset(dataset_dir);
+  if (target_path.empty() && dataset) target_path = dataset->target_yaml_path;
+  if (target_path.empty() && !dataset_dir.empty() && fs::exists(fs::path(dataset_dir) / "target.yaml")) {
+    target_path = (fs::path(dataset_dir) / "target.yaml").string();
+  }
+  if (target_path.empty()) {
+    throw InputError(input.dataset, "target.yaml",
+                     "no target.yaml in the dataset folder; pass --target FILE");
+  }
+  input.targets = ReadTargetYaml(target_path);
+  input.target_file = target_path;
+  PrepareOutputFolder(out_dir);
+
+  const Clock::time_point t_detect = Clock::now();
+  if (!observations_dir.empty()) {
+    input.cameras = ReadObservationsFolder(observations_dir);
+  } else {
+    DatasetDetectionOptions detect_options;
+    detect_options.num_threads = threads;
+    DatasetDetection detection = DetectDataset(*dataset, input.targets, detect_options);
+    input.cameras = std::move(detection.cameras);
+    input.warnings = std::move(detection.warnings);
+  }
+  const FrameSynchronization sync = SynchronizeFrames(input.cameras);
+  const std::vector<std::string> partial = sync.PartialFrameIds();
+  if (!partial.empty()) {
+    std::string w = std::to_string(partial.size()) + " frame(s) are missing in some cameras:";
+    for (size_t i = 0; i < partial.size() && i < 8; ++i) w += " " + partial[i];
+    input.warnings.push_back(w + (partial.size() > 8 ? " ..." : ""));
+  }
+  const double detection_s = std::chrono::duration<double>(Clock::now() - t_detect).count();
+
+  CalibrationReport report = Calibrate(input, options);
+  report.times.detection_s = detection_s;
+
+  const Clock::time_point t_report = Clock::now();
+  const fs::path out(out_dir);
+  if (!report.AllPairsCalibrated()) {
+    WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
+    std::cout << ConsoleSummary(report);
+    std::cerr << "rigcal calibrate: " << UnobservableMessage(report) << "\n";
+    return static_cast<int>(ExitCode::kUnobservable);
+  }
+  WriteCamchainYaml((out / "camchain.yaml").string(), CamchainFromReport(report));
+  for (size_t i = 0; i < report.pairs.size(); ++i) {
+    const PairReport& p = report.pairs[i];
+    WriteFileAtomically((out / ("stereo_" + report.cameras[p.camera_a].name + "_" +
+                                report.cameras[p.camera_b].name + ".yaml"))
+                            .string(),
+                        StereoFileString(report, static_cast<int>(i)));
+  }
+  report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
+  WriteFileAtomically((out / "report.html").string(), HtmlReportString(report));
+  WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
+  std::cout << ConsoleSummary(report);
+  std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
+              out_dir.c_str());
+  return static_cast<int>(ExitCode::kOk);
+}
+
+}  // namespace rigcal::cli

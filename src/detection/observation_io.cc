@@ -1,0 +1,193 @@
+#include "rigcal/detection/observation_io.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+constexpr const char* kHeader = "frame,board,corner_id,u,v,x,y,z,sigma_px";
+constexpr const char* kHeaderNoSigma = "frame,board,corner_id,u,v,x,y,z";
+
+// Shortest decimal that reads back to the same double.
+std::string Num(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+std::string Trim(const std::string& s) {
+  size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+}  // namespace
+
+std::string ObservationsToCsv(const CameraObservations& camera) {
+  std::ostringstream out;
+  out << "# rigcal observations v1\n";
+  out << "# camera: " << camera.camera_name << "\n";
+  if (camera.width > 0 && camera.height > 0) {
+    out << "# image_size: " << camera.width << " " << camera.height << "\n";
+  }
+  out << kHeader << "\n";
+  for (const auto& f : camera.frames) {
+    for (const auto& b : f.result.boards) {
+      for (const auto& c : b.corners) {
+        out << f.frame_id << ',' << b.board_id << ',' << c.corner_id << ',' << Num(c.pixel.x()) << ','
+            << Num(c.pixel.y()) << ',' << Num(c.point_in_board.x()) << ',' << Num(c.point_in_board.y())
+            << ',' << Num(c.point_in_board.z()) << ',' << Num(c.sigma_px) << '\n';
+      }
+    }
+  }
+  return out.str();
+}
+
+void WriteObservationsCsv(const std::string& path, const CameraObservations& camera) {
+  WriteFileAtomically(path, ObservationsToCsv(camera));
+}
+
+CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::string& source_name,
+                                        const std::string& default_camera_name) {
+  CameraObservations cam;
+  cam.camera_name = default_camera_name;
+  std::istringstream in(csv_text);
+  std::string line;
+  int line_no = 0;
+  bool header_seen = false, with_sigma = true;
+  // frame -> board -> observation; frames kept in order of appearance.
+  std::vector<std::string> frame_order;
+  std::map<std::string, std::map<int, BoardObservation>> data;
+  auto fail = [&](const std::string& what) {
+    throw InputError(source_name, "line " + std::to_string(line_no), what);
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = Trim(line);
+    if (t.empty()) continue;
+    if (t[0] == '#') {
+      const std::string body = Trim(t.substr(1));
+      if (body.rfind("camera:", 0) == 0) cam.camera_name = Trim(body.substr(7));
+      if (body.rfind("image_size:", 0) == 0) {
+        std::istringstream s(body.substr(11));
+        if (!(s >> cam.width >> cam.height) || cam.width <= 0 || cam.height <= 0) {
+          fail("image_size must be two positive integers, got '" + Trim(body.substr(11)) + "'");
+        }
+      }
+      continue;
+    }
+    if (!header_seen) {
+      std::string h;
+      for (char ch : t)
+        if (ch != ' ') h += ch;
+      if (h == kHeader) {
+        with_sigma = true;
+      } else if (h == kHeaderNoSigma) {
+        with_sigma = false;
+      } else {
+        fail(std::string("expected the header '") + kHeader + "' (sigma_px optional), got '" + t + "'");
+      }
+      header_seen = true;
+      continue;
+    }
+    const auto cells = Split(t);
+    const size_t expected = with_sigma ? 9 : 8;
+    if (cells.size() != expected) {
+      fail("expected " + std::to_string(expected) + " comma-separated values, got " +
+           std::to_string(cells.size()));
+    }
+    auto number = [&](size_t i, const char* name) {
+      double v = 0;
+      const std::string& s = cells[i];
+      auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v)) {
+        fail(std::string(name) + " must be a finite number, got '" + s + "'");
+      }
+      return v;
+    };
+    auto integer = [&](size_t i, const char* name) {
+      int v = 0;
+      const std::string& s = cells[i];
+      auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < 0) {
+        fail(std::string(name) + " must be a non-negative integer, got '" + s + "'");
+      }
+      return v;
+    };
+    if (cells[0].empty()) fail("frame is empty");
+    CornerObservation c;
+    const int board = integer(1, "board");
+    c.corner_id = integer(2, "corner_id");
+    c.pixel = Eigen::Vector2d(number(3, "u"), number(4, "v"));
+    c.point_in_board = Eigen::Vector3d(number(5, "x"), number(6, "y"), number(7, "z"));
+    c.sigma_px = with_sigma ? number(8, "sigma_px") : kDefaultCornerSigmaPx;
+    if (!(c.sigma_px > 0)) fail("sigma_px must be > 0, got '" + cells[8] + "'");
+    if (!data.count(cells[0])) frame_order.push_back(cells[0]);
+    BoardObservation& b = data[cells[0]][board];
+    b.board_id = board;
+    for (const auto& other : b.corners) {
+      if (other.corner_id == c.corner_id) {
+        fail("corner " + std::to_string(c.corner_id) + " of board " + std::to_string(board) +
+             " repeated in frame " + cells[0]);
+      }
+    }
+    b.corners.push_back(c);
+  }
+  if (!header_seen) {
+    throw InputError(source_name, "", std::string("no header line '") + kHeader + "' found");
+  }
+  for (const auto& id : frame_order) {
+    FrameObservations f;
+    f.frame_id = id;
+    for (auto& [board_id, b] : data[id]) {
+      std::sort(b.corners.begin(), b.corners.end(),
+                [](const CornerObservation& x, const CornerObservation& y) { return x.corner_id < y.corner_id; });
+      f.result.boards.push_back(b);
+    }
+    f.result.status = DetectionStatus::kOk;
+    cam.frames.push_back(std::move(f));
+  }
+  return cam;
+}
+
+CameraObservations ReadObservationsCsv(const std::string& path) {
+  return ParseObservationsCsv(ReadFileToString(path), path,
+                              std::filesystem::path(path).stem().string());
+}
+
+std::vector<CameraObservations> ReadObservationsFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir, "", "is not a folder (expected the output folder of 'rigcal detect')");
+  }
+  std::vector<CameraObservations> cams;
+  for (int i = 0;; ++i) {
+    const fs::path p = fs::path(dir) / ("cam" + std::to_string(i) + ".csv");
+    if (!fs::exists(p, ec)) break;
+    cams.push_back(ReadObservationsCsv(p.string()));
+  }
+  if (cams.empty()) {
+    throw InputError(dir, "", "holds no cam0.csv (expected cam0.csv, cam1.csv, ... as written by 'rigcal detect')");
+  }
+  return cams;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,75 @@
+// Private: the tag36h11 code book and RAII ownership of apriltag 3's C
+// objects (apriltag_family_t, apriltag_detector_t). Only src/detection/ sees
+// apriltag.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+struct apriltag_family;
+struct apriltag_detector;
+
+namespace rigcal::internal {
+
+// The 587 codes of tag36h11 and their bit layout, read once from apriltag's
+// family (immutable, shared by all threads).
+class Tag36h11Codes {
+ public:
+  static const Tag36h11Codes& Get();
+
+  int NumCodes() const { return static_cast<int>(codes_.size()); }
+  int NumBits() const { return static_cast<int>(bit_x_.size()); }
+  uint64_t Code(int id) const { return codes_[id]; }
+  // Cell of bit i (i = 0 is the code's most significant bit) in the 6x6 data
+  // area: column x (left to right) and row y (top to bottom, as printed), 0..5.
+  int BitX(int i) const { return bit_x_[i]; }
+  int BitY(int i) const { return bit_y_[i]; }
+
+  // Id of the code nearest `word` in Hamming distance (ties: lowest id).
+  void Nearest(uint64_t word, int* id, int* hamming) const;
+  static int Hamming(uint64_t a, uint64_t b) { return __builtin_popcountll(a ^ b); }
+
+ private:
+  Tag36h11Codes();
+  std::vector<uint64_t> codes_;
+  std::vector<int> bit_x_, bit_y_;
+};
+
+// Owns one apriltag detector with its own tag36h11 family (apriltag requires
+// one family instance per detector). `border_bits` = 1 is the stock family;
+// 2 widens the black border by one bit (the tags of Kalibr's AprilGrid).
+// Not thread-safe: use one instance per thread.
+class ApriltagDetector {
+ public:
+  struct Detection {
+    int id = -1;
+    int hamming = 0;
+    double decision_margin = 0.0;
+    // Corners in OpenCV's pixel convention (apriltag's +0.5 px removed),
+    // in apriltag's order: printed bottom-left, bottom-right, top-right,
+    // top-left (= AprilGrid corner order k = 0..3).
+    double corners[4][2];
+  };
+
+  ApriltagDetector(int border_bits, float quad_decimate, int max_hamming);
+  ~ApriltagDetector();
+  ApriltagDetector(const ApriltagDetector&) = delete;
+  ApriltagDetector& operator=(const ApriltagDetector&) = delete;
+
+  // `gray`: 8-bit, row-major with `stride` bytes per row.
+  std::vector<Detection> Detect(const uint8_t* gray, int width, int height, int stride);
+
+ private:
+  struct FamilyDeleter {
+    void operator()(apriltag_family* family) const;
+  };
+  struct DetectorDeleter {
+    void operator()(apriltag_detector* detector) const;
+  };
+  // Destruction order matters: the detector (declared last) goes first.
+  std::unique_ptr<apriltag_family, FamilyDeleter> family_;
+  std::unique_ptr<apriltag_detector, DetectorDeleter> detector_;
+};
+
+}  // namespace rigcal::internal

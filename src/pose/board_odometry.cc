@@ -1,0 +1,189 @@
+#include "rigcal/pose/board_odometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "rigcal/io/dataset.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+double PairAngle(const std::vector<Rigid3>& poses, int i, int j) {
+  return RotationAngle(poses[i].Inverse() * poses[j]);
+}
+
+// Maximum spanning tree (Prim, O(N^2)) over edges with weight >= min_weight;
+// a forest when some frames have no such edge.
+std::vector<std::pair<int, int>> MaximumSpanningForest(const Eigen::MatrixXd& weight,
+                                                       const Eigen::MatrixXi& allowed) {
+  const int n = static_cast<int>(weight.rows());
+  std::vector<bool> in_tree(n, false);
+  std::vector<double> best(n, -std::numeric_limits<double>::infinity());
+  std::vector<int> parent(n, -1);
+  std::vector<std::pair<int, int>> edges;
+  for (int iteration = 0; iteration < n; ++iteration) {
+    int next = -1;
+    for (int v = 0; v < n; ++v) {
+      if (!in_tree[v] && (next < 0 || best[v] > best[next])) next = v;
+    }
+    in_tree[next] = true;  // a new root when parent is -1 (start of another tree)
+    if (parent[next] >= 0) {
+      edges.emplace_back(std::min(parent[next], next), std::max(parent[next], next));
+    }
+    for (int v = 0; v < n; ++v) {
+      if (!in_tree[v] && allowed(next, v) && weight(next, v) > best[v]) {
+        best[v] = weight(next, v);
+        parent[v] = next;
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  return edges;
+}
+
+}  // namespace
+
+const char* MotionPairSelectionName(MotionPairSelection selection) {
+  switch (selection) {
+    case MotionPairSelection::kConsecutive:
+      return "consecutive";
+    case MotionPairSelection::kLargeRotation:
+      return "large-rotation";
+  }
+  return "unknown";
+}
+
+void BoardOdometryOptions::Check() const {
+  if (!(min_rotation_rad >= 0.0 && min_rotation_rad < M_PI)) {
+    std::ostringstream s;
+    s << min_rotation_rad << " must be in [0, pi)";
+    throw InputError("", "BoardOdometryOptions.min_rotation_rad", s.str());
+  }
+}
+
+std::vector<std::pair<int, int>> SelectMotionPairs(const std::vector<Rigid3>& poses_a,
+                                                   const std::vector<Rigid3>& poses_b,
+                                                   const BoardOdometryOptions& options) {
+  try {
+    options.Check();
+  } catch (const InputError& e) {
+    RIGCAL_CHECK(false) << e.what();
+  }
+  RIGCAL_CHECK(poses_b.empty() || poses_b.size() == poses_a.size());
+  const int n = static_cast<int>(poses_a.size());
+  const int cameras = poses_b.empty() ? 1 : 2;
+  auto angle = [&](int i, int j) {
+    double sum = PairAngle(poses_a, i, j);
+    if (!poses_b.empty()) sum += PairAngle(poses_b, i, j);
+    return sum / cameras;
+  };
+  std::vector<std::pair<int, int>> pairs;
+  if (options.selection == MotionPairSelection::kConsecutive) {
+    for (int i = 0; i + 1 < n; ++i) {
+      if (angle(i, i + 1) >= options.min_rotation_rad) pairs.emplace_back(i, i + 1);
+    }
+    return pairs;
+  }
+  Eigen::MatrixXd weight(n, n);
+  Eigen::MatrixXi allowed(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      weight(i, j) = i == j ? 0.0 : (i < j ? angle(i, j) : weight(j, i));
+      allowed(i, j) = i != j && weight(i, j) >= options.min_rotation_rad ? 1 : 0;
+    }
+  }
+  return MaximumSpanningForest(weight, allowed);
+}
+
+CameraMotions MotionsFromBoardPoses(const std::vector<PoseWithCovariance>& poses,
+                                    const std::vector<std::pair<int, int>>& pairs) {
+  const int n = static_cast<int>(poses.size());
+  const int k_count = static_cast<int>(pairs.size());
+  CameraMotions result;
+  // Stacked motion noise = D * stacked pose noise.
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(6 * k_count, 6 * n);
+  for (int k = 0; k < k_count; ++k) {
+    const auto [from, to] = pairs[k];
+    RIGCAL_CHECK(from >= 0 && from < n && to >= 0 && to < n && from != to);
+    const Rigid3 from_inv = poses[from].pose.Inverse();
+    const Matrix6d j = Adjoint(from_inv);
+    PoseWithCovariance m;
+    m.pose = from_inv * poses[to].pose;
+    m.cov = j * (poses[from].cov + poses[to].cov) * j.transpose();
+    m.cov = 0.5 * (m.cov + m.cov.transpose());
+    result.motions.push_back(m);
+    d.block<6, 6>(6 * k, 6 * from) = -j;
+    d.block<6, 6>(6 * k, 6 * to) = j;
+  }
+  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) s.block<6, 6>(6 * i, 6 * i) = poses[i].cov;
+  result.joint_cov = d * s * d.transpose();
+  result.joint_cov = 0.5 * (result.joint_cov + result.joint_cov.transpose());
+  return result;
+}
+
+CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
+                                   const BoardOdometryOptions& options) {
+  std::vector<const BoardPose*> used;
+  for (const BoardPose& pose : poses.poses) {
+    if (pose.board_id == board_id && pose.IsUsable()) used.push_back(&pose);
+  }
+  std::stable_sort(used.begin(), used.end(), [](const BoardPose* x, const BoardPose* y) {
+    return NaturalLess(x->frame_id, y->frame_id);
+  });
+  std::vector<PoseWithCovariance> board_from_cam;
+  std::vector<Rigid3> rigid;
+  for (const BoardPose* pose : used) {
+    board_from_cam.push_back(pose->BoardFromCam());
+    rigid.push_back(board_from_cam.back().pose);
+  }
+  const auto pairs = SelectMotionPairs(rigid, {}, options);
+  CameraMotions result = MotionsFromBoardPoses(board_from_cam, pairs);
+  for (const auto& [from, to] : pairs) {
+    result.frame_pairs.emplace_back(used[from]->frame_id, used[to]->frame_id);
+  }
+  return result;
+}
+
+ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
+                            int board_b, const BoardOdometryOptions& options) {
+  ModelCInput input;
+  std::vector<PoseWithCovariance> poses_a, poses_b;
+  std::vector<Rigid3> rigid_a, rigid_b;
+  std::vector<const BoardPose*> used_a;
+  for (const BoardPose& pose : a.poses) {
+    if (pose.board_id == board_a && pose.IsUsable()) used_a.push_back(&pose);
+  }
+  std::stable_sort(used_a.begin(), used_a.end(), [](const BoardPose* x, const BoardPose* y) {
+    return NaturalLess(x->frame_id, y->frame_id);
+  });
+  for (const BoardPose* pose_a : used_a) {
+    const BoardPose* pose_b = b.Find(pose_a->frame_id, board_b);
+    if (pose_b == nullptr || !pose_b->IsUsable()) continue;
+    if (!input.frame_ids.empty() && input.frame_ids.back() == pose_a->frame_id) continue;
+    input.frame_ids.push_back(pose_a->frame_id);
+    poses_a.push_back(pose_a->BoardFromCam());
+    poses_b.push_back(pose_b->BoardFromCam());
+    rigid_a.push_back(poses_a.back().pose);
+    rigid_b.push_back(poses_b.back().pose);
+  }
+  const auto pairs = SelectMotionPairs(rigid_a, rigid_b, options);
+  const CameraMotions motions_a = MotionsFromBoardPoses(poses_a, pairs);
+  const CameraMotions motions_b = MotionsFromBoardPoses(poses_b, pairs);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    MotionPair m;
+    m.a = motions_a.motions[k];
+    m.b = motions_b.motions[k];
+    m.from = pairs[k].first;
+    m.to = pairs[k].second;
+    input.motions.push_back(m);
+  }
+  input.joint.a = motions_a.joint_cov;
+  input.joint.b = motions_b.joint_cov;
+  return input;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,302 @@
+#include "rigcal/pose/intrinsics_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include <ceres/ceres.h>
+#include <opencv2/calib3d.hpp>
+
+#include "planar_pnp.h"
+#include "rigcal/geometry/se3_manifold.h"
+#include "rigcal/pose/reprojection_error.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+// One board in one frame: the unit the adjustment gives a pose.
+struct View {
+  std::string frame_id;
+  const BoardObservation* observation = nullptr;
+  std::array<double, 7> pose{};
+  double rms_px = 0.0;
+};
+
+void Reject(const View& view, const std::string& reason, IntrinsicsCalibrationResult* result) {
+  result->rejected.push_back({view.frame_id, view.observation->board_id, reason, view.rms_px});
+}
+
+// Closed-form initial pinhole camera (cv::initCameraMatrix2D), zero distortion.
+bool InitialCamera(CameraModelId model_id, int width, int height, const std::vector<View>& views,
+                   Camera* camera) {
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  for (const View& view : views) {
+    object_points.emplace_back();
+    image_points.emplace_back();
+    for (const CornerObservation& c : view.observation->corners) {
+      object_points.back().emplace_back(static_cast<float>(c.point_in_board.x()),
+                                        static_cast<float>(c.point_in_board.y()), 0.0f);
+      image_points.back().emplace_back(static_cast<float>(c.pixel.x()),
+                                       static_cast<float>(c.pixel.y()));
+    }
+  }
+  cv::Mat k;
+  try {
+    k = cv::initCameraMatrix2D(object_points, image_points, cv::Size(width, height), 0.0);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  camera->model_id = model_id;
+  camera->width = width;
+  camera->height = height;
+  camera->params.assign(CameraModelNumParams(model_id), 0.0);
+  camera->params[0] = k.at<double>(0, 0);
+  camera->params[1] = k.at<double>(1, 1);
+  camera->params[2] = k.at<double>(0, 2);
+  camera->params[3] = k.at<double>(1, 2);
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(camera->params[i])) return false;
+  }
+  return camera->params[0] > 0.0 && camera->params[1] > 0.0;
+}
+
+// Per-view RMS (plain pixels) under `camera`.
+void UpdateRms(const Camera& camera, std::vector<View>* views) {
+  for (View& view : *views) {
+    Eigen::VectorXd residuals;
+    if (!internal::ResidualsAndJacobian(camera, view.observation->corners,
+                                        UnpackRigid3(view.pose.data()), &residuals, nullptr)) {
+      view.rms_px = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    view.rms_px = std::sqrt(residuals.squaredNorm() / view.observation->NumCorners());
+  }
+}
+
+// Bundle adjustment of camera->params and every view's pose. Fills `covariance` when asked.
+bool Adjust(const IntrinsicsCalibrationOptions& options, bool with_covariance, Camera* camera,
+            std::vector<View>* views, Eigen::MatrixXd* covariance) {
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  Se3LeftManifold manifold;
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (options.huber_loss_px > 0.0) loss = std::make_unique<ceres::HuberLoss>(options.huber_loss_px);
+  int num_corners = 0;
+  VisitCameraModel(camera->model_id, [&](auto model) {
+    using Model = decltype(model);
+    for (View& view : *views) {
+      for (const CornerObservation& c : view.observation->corners) {
+        problem.AddResidualBlock(
+            BoardReprojectionError<Model>::Create(c.pixel, c.point_in_board, 1.0), loss.get(),
+            camera->params.data(), view.pose.data());
+        ++num_corners;
+      }
+      problem.SetManifold(view.pose.data(), &manifold);
+    }
+    return 0;
+  });
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::SPARSE_SCHUR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = 1e-12;
+  solver_options.gradient_tolerance = 1e-12;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  if (!summary.IsSolutionUsable() || !(camera->params[0] > 0.0) || !(camera->params[1] > 0.0)) {
+    return false;
+  }
+  if (!with_covariance) return true;
+  covariance->resize(0, 0);
+  ceres::Covariance::Options cov_options;
+  cov_options.algorithm_type = ceres::DENSE_SVD;
+  cov_options.num_threads = 1;
+  ceres::Covariance cov(cov_options);
+  const double* block = camera->params.data();
+  std::vector<std::pair<const double*, const double*>> blocks = {{block, block}};
+  if (!cov.Compute(blocks, &problem)) return true;  // singular: no covariance
+  const int p = static_cast<int>(camera->params.size());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(p, p);
+  if (!cov.GetCovarianceBlock(block, block, c.data())) return true;
+  // Ceres' covariance is for unit-variance residuals: scale by the measured variance.
+  const int dof = std::max(1, 2 * num_corners - p - 6 * static_cast<int>(views->size()));
+  const double sigma2 = 2.0 * summary.final_cost / dof;
+  *covariance = sigma2 * c;
+  return true;
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+void IntrinsicsCalibrationOptions::Check() const {
+  auto fail = [](const char* name, double value, const char* constraint) {
+    std::ostringstream s;
+    s << value << " must be " << constraint;
+    throw InputError("", std::string("IntrinsicsCalibrationOptions.") + name, s.str());
+  };
+  if (!(huber_loss_px >= 0.0) || !std::isfinite(huber_loss_px)) {
+    fail("huber_loss_px", huber_loss_px, "finite and >= 0");
+  }
+  if (!(outlier_rms_factor > 1.0)) fail("outlier_rms_factor", outlier_rms_factor, "> 1");
+  if (!(outlier_min_rms_px > 0.0)) fail("outlier_min_rms_px", outlier_min_rms_px, "> 0");
+  if (max_rejection_rounds < 0) fail("max_rejection_rounds", max_rejection_rounds, ">= 0");
+  if (min_corners_per_frame < 4) fail("min_corners_per_frame", min_corners_per_frame, ">= 4");
+  if (min_frames < 2) fail("min_frames", min_frames, ">= 2");
+  if (max_iterations < 1) fail("max_iterations", max_iterations, ">= 1");
+  pose_options.Check();
+}
+
+Eigen::VectorXd IntrinsicsCalibrationResult::StdDev() const {
+  if (covariance.size() == 0) return Eigen::VectorXd();
+  return covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+std::string IntrinsicsCalibrationResult::BriefReport() const {
+  std::ostringstream s;
+  s << CameraModelName(camera.model_id) << " " << camera.width << "x" << camera.height << ": "
+    << (success ? "calibrated" : "FAILED") << (message.empty() ? "" : " (" + message + ")")
+    << "\n";
+  if (success) {
+    const Eigen::VectorXd sd = StdDev();
+    std::istringstream names(CameraModelParamsInfo(camera.model_id));
+    for (size_t i = 0; i < camera.params.size(); ++i) {
+      std::string name;
+      std::getline(names >> std::ws, name, ',');
+      s << "  " << name << " = " << camera.params[i];
+      if (sd.size() > 0) s << " +- " << sd(static_cast<int>(i));
+      s << "\n";
+    }
+    s << "  reprojection RMS " << rms_px << " px over " << num_corners_used << " corners in "
+      << num_frames_used << " frames\n";
+  }
+  for (const RejectedFrame& r : rejected) {
+    s << "  rejected frame " << r.frame_id << " board " << r.board_id << ": " << r.reason << "\n";
+  }
+  return s.str();
+}
+
+IntrinsicsCalibrationResult CalibrateIntrinsics(CameraModelId model_id,
+                                                const CameraObservations& observations,
+                                                const IntrinsicsCalibrationOptions& options) {
+  try {
+    options.Check();
+  } catch (const InputError& e) {
+    RIGCAL_CHECK(false) << e.what();
+  }
+  RIGCAL_CHECK(observations.width > 0 && observations.height > 0)
+      << "image size of " << observations.camera_name << " unknown";
+  IntrinsicsCalibrationResult result;
+  std::vector<View> views;
+  for (const FrameObservations& frame : observations.frames) {
+    for (const BoardObservation& board : frame.result.boards) {
+      View view;
+      view.frame_id = frame.frame_id;
+      view.observation = &board;
+      if (board.NumCorners() < options.min_corners_per_frame) {
+        Reject(view, std::to_string(board.NumCorners()) + " corners < min_corners_per_frame",
+               &result);
+      } else {
+        views.push_back(view);
+      }
+    }
+  }
+  auto fail = [&](const std::string& why) {
+    result.success = false;
+    result.message = why;
+    return result;
+  };
+  if (static_cast<int>(views.size()) < options.min_frames) {
+    return fail(std::to_string(views.size()) + " usable frames, fewer than min_frames");
+  }
+  Camera camera;
+  if (!InitialCamera(model_id, observations.width, observations.height, views, &camera)) {
+    return fail("closed-form initialisation (initCameraMatrix2D) failed");
+  }
+  result.initial_camera = camera;
+  // Initial poses and the facing test.
+  std::vector<View> kept;
+  std::map<int, int> sign_sum;
+  for (View& view : views) {
+    Rigid3 T;
+    if (!internal::PlanarPnp(camera, view.observation->corners, &T)) {
+      Reject(view, "planar PnP failed", &result);
+      continue;
+    }
+    view.pose = PackRigid3(T);
+    sign_sum[view.observation->board_id] += internal::BoardNormalSign(T);
+    kept.push_back(view);
+  }
+  views.clear();
+  for (View& view : kept) {
+    const int sum = sign_sum[view.observation->board_id];
+    const int sign = internal::BoardNormalSign(UnpackRigid3(view.pose.data()));
+    if (options.reject_flipped && sum != 0 && sign != (sum > 0 ? 1 : -1)) {
+      Reject(view, "board seen from the back compared with the other frames (mirrored corner "
+                   "order, e.g. a flipped checkerboard)", &result);
+    } else {
+      views.push_back(view);
+    }
+  }
+  for (int round = 0;; ++round) {
+    if (static_cast<int>(views.size()) < options.min_frames) {
+      return fail(std::to_string(views.size()) + " frames left, fewer than min_frames");
+    }
+    if (!Adjust(options, false, &camera, &views, nullptr)) return fail("bundle adjustment failed");
+    UpdateRms(camera, &views);
+    if (round >= options.max_rejection_rounds) break;
+    std::vector<double> rms;
+    for (const View& view : views) rms.push_back(view.rms_px);
+    const double median = Median(rms);
+    const double threshold = std::max(options.outlier_min_rms_px, options.outlier_rms_factor * median);
+    std::vector<View> inliers;
+    for (const View& view : views) {
+      if (view.rms_px > threshold) {
+        std::ostringstream why;
+        why << "reprojection RMS " << view.rms_px << " px > " << threshold << " px (max of "
+            << options.outlier_min_rms_px << " px and " << options.outlier_rms_factor
+            << " x median " << median << " px)";
+        Reject(view, why.str(), &result);
+      } else {
+        inliers.push_back(view);
+      }
+    }
+    if (inliers.size() == views.size()) break;
+    views.swap(inliers);
+  }
+  if (options.compute_covariance) Adjust(options, true, &camera, &views, &result.covariance);
+  UpdateRms(camera, &views);
+  double sum_squares = 0.0;
+  for (const View& view : views) {
+    sum_squares += view.rms_px * view.rms_px * view.observation->NumCorners();
+    result.num_corners_used += view.observation->NumCorners();
+  }
+  result.num_frames_used = static_cast<int>(views.size());
+  result.rms_px = std::sqrt(sum_squares / result.num_corners_used);
+  result.camera = camera;
+  for (const View& view : views) {
+    const Rigid3 initial = UnpackRigid3(view.pose.data());
+    BoardPose pose = EstimateBoardPose(camera, *view.observation, options.pose_options, &initial);
+    pose.frame_id = view.frame_id;
+    result.poses.push_back(std::move(pose));
+  }
+  result.success = true;
+  std::ostringstream summary;
+  summary << result.num_frames_used << " frames, RMS " << result.rms_px << " px, "
+          << result.rejected.size() << " rejected";
+  result.message = summary.str();
+  return result;
+}
+
+}  // namespace rigcal

@@ -1,0 +1,96 @@
+#include "detection_test_util.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace rigcal::testing {
+
+std::string TestImagesDir(const std::string& name) {
+  const std::string p = std::string(RIGCAL_TEST_IMAGES_DIR) + "/" + name;
+  return std::filesystem::exists(p + "/target.yaml") ? p : "";
+}
+
+std::string SharedDataDir(const std::string& name) {
+  const std::string p = std::string(RIGCAL_SHARED_DATA_DIR) + "/" + name;
+  return std::filesystem::is_directory(p) ? p : "";
+}
+
+CornerTruth ReadCornerTruth(const std::string& path) {
+  CornerTruth truth;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream s(line);
+    std::string ts, cam, board, id, u, v;
+    std::getline(s, ts, ',');
+    std::getline(s, cam, ',');
+    std::getline(s, board, ',');
+    std::getline(s, id, ',');
+    std::getline(s, u, ',');
+    std::getline(s, v, ',');
+    truth[{ts, std::stoi(cam)}][std::stoi(id)] = Eigen::Vector2d(std::stod(u), std::stod(v));
+  }
+  return truth;
+}
+
+double MatchStats::Rms() const { return matched ? std::sqrt(sum_sq / matched) : 0.0; }
+
+void MatchStats::Add(const MatchStats& o) {
+  expected += o.expected;
+  found += o.found;
+  wrong += o.wrong;
+  matched += o.matched;
+  sum_sq += o.sum_sq;
+}
+
+std::string MatchStats::ToString() const {
+  std::ostringstream s;
+  s << "recall " << Recall() << " (" << found << "/" << expected << "), wrong " << wrong << ", RMS "
+    << Rms() << " px over " << matched << " corners";
+  return s.str();
+}
+
+MatchStats Match(const TargetSet& targets, const std::map<int, Eigen::Vector2d>& truth,
+                 const DetectionResult& result) {
+  MatchStats m;
+  std::map<int, Eigen::Vector2d> got;
+  for (const auto& b : result.boards)
+    for (const auto& c : b.corners) got[c.corner_id] = c.pixel;
+  for (const Board& board : targets.boards()) {
+    if (board.IsAprilGrid()) {
+      for (int tag = board.FirstTagId(); tag <= board.LastTagId(); ++tag) {
+        bool visible = true;
+        for (int c : board.TagCornerIds(tag)) visible = visible && truth.count(c);
+        if (!visible) continue;
+        for (int c : board.TagCornerIds(tag)) {
+          ++m.expected;
+          m.found += got.count(c);
+        }
+      }
+    } else {
+      bool visible = true;
+      for (const auto& [c, p] : board.corners()) visible = visible && truth.count(c);
+      if (!visible) continue;
+      for (const auto& [c, p] : board.corners()) {
+        ++m.expected;
+        m.found += got.count(c);
+      }
+    }
+  }
+  for (const auto& [id, px] : got) {
+    auto it = truth.find(id);
+    const double e = it == truth.end() ? 1e9 : (px - it->second).norm();
+    if (e > 3.0) {
+      ++m.wrong;
+      continue;
+    }
+    ++m.matched;
+    m.sum_sq += e * e;
+  }
+  return m;
+}
+
+}  // namespace rigcal::testing
