@@ -3,6 +3,17 @@ target_include_directories(rigcal_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests ${P
 target_link_libraries(rigcal_testing PUBLIC rigcal_geometry GTest::gtest GTest::gmock)
 target_compile_definitions(rigcal_testing PRIVATE RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# Full-length renders of the shipped scenes (test_images ships only their
+# first frames), made once per test run into the build tree by the product's
+# own renderer; tests that need them declare FIXTURES_REQUIRED rendered_<set>.
+set(RIGCAL_RENDERED_DIR "${PROJECT_BINARY_DIR}/rendered")
+foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid)
+  add_test(NAME render/full_${set}
+    COMMAND rigcal render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
+            --out ${RIGCAL_RENDERED_DIR}/${set} --force)
+  set_tests_properties(render/full_${set} PROPERTIES FIXTURES_SETUP rendered_${set})
+endforeach()
+
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)

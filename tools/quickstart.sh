@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
-# Quick start, step 1: install the dependencies, build rigcal and run its main job
-# on a shipped dataset.
+# Quick start, step 1: install the dependencies, build rigcal and run its main job:
+# calibrate the shipped stereo AprilGrid dataset and print the report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install_deps.sh
 tools/build.sh
-build/rigcal --help
-build/rigcal inspect ../shared/data/sourishg_stereo_9x6 2>/dev/null ||
-  build/rigcal inspect test_images/"$(ls test_images | head -1)"
+build/rigcal calibrate test_images/stereo_aprilgrid --out build/quickstart

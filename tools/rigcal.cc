@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <glog/logging.h>
+
 #include "rigcal/cli/command.h"
 #include "rigcal/cli/calibrate_command.h"
 #include "rigcal/cli/commands.h"
@@ -51,6 +53,10 @@ void PrintUsage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog; rigcal reports solver outcomes in its own
+  // results, so keep glog's messages off the user's terminal.
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  google::InitGoogleLogging(argv[0]);
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;

@@ -198,8 +198,12 @@ void DiscoverCameraFolders(const fs::path& root, const Listing& top,
     builder->AddCameraFolder(builder->AddCamera(camera), listing);
   }
   for (const fs::path& folder : top.folders) {
-    if (CameraFolderNumber(folder.filename().string()) < 0) {
-      builder->Skip(folder, "folder is not a camera folder (cam0, cam1, ...)");
+    // A folder of images that is not named cam<N> is probably a misnamed
+    // camera: say so. Folders without images (groundtruth/, an earlier
+    // --out folder) are no concern of the dataset and are left alone.
+    if (CameraFolderNumber(folder.filename().string()) < 0 && HasImages(ListFolder(folder))) {
+      builder->Skip(folder, "folder of images is not a camera folder (cam0, cam1, ...); "
+                            "rename it camN to use it");
     }
   }
   for (const fs::path& file : top.files) {

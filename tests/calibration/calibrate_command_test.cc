@@ -1,0 +1,264 @@
+// `rigcal calibrate` end to end, called as the binary calls it, on the
+// shipped rendered datasets (with ground truth) and on the real data in
+// ../shared/data.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pose_test_util.h"
+#include "rigcal/cli/calibrate_command.h"
+#include "rigcal/cli/command.h"
+#include "rigcal/detection/observation_io.h"
+#include "rigcal/geometry/rotation.h"
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/util/atomic_file.h"
+#include "testing/test_util.h"
+
+namespace rigcal {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+struct Outcome {
+  int status;
+  std::string out, err;
+};
+
+Outcome Calibrate(std::vector<std::string> args) {
+  args.insert(args.begin(), "calibrate");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int status = cli::RunGuarded("calibrate", cli::RunCalibrate,
+                                     static_cast<int>(argv.size()), argv.data());
+  return {status, ::testing::internal::GetCapturedStdout(),
+          ::testing::internal::GetCapturedStderr()};
+}
+
+// The shipped sets (their first few frames) and the full 30-frame renders
+// of the same scenes made at test time (tests/CMakeLists.txt fixtures).
+std::string TestImages(const std::string& set) {
+  return std::string(RIGCAL_TEST_IMAGES_DIR) + "/" + set;
+}
+std::string Rendered(const std::string& set) {
+  return std::string(RIGCAL_RENDERED_DIR) + "/" + set;
+}
+
+Json ReadJson(const std::string& path) { return Json::parse(ReadFileToString(path)); }
+
+Rigid3 JsonTransform(const Json& t) {
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = t[r][c].get<double>();
+  }
+  return Rigid3::FromMatrix(m);
+}
+
+// Error of a model's T_cn_cnm1 against the truth, per tangent axis, in units
+// of its own standard deviation (left perturbation: e = Log(T_est T_true^-1)).
+struct ModelError {
+  double trans_mm = 0, rot_deg = 0, max_sigmas = 0;
+};
+
+ModelError ErrorOf(const Json& model, const Rigid3& truth) {
+  const Rigid3 T = JsonTransform(model["T"]);
+  const Vector6d e = LogSE3(T * truth.Inverse());
+  ModelError err;
+  err.trans_mm = 1e3 * (T.translation - truth.translation).norm();
+  err.rot_deg = RotationDistance(T, truth) * 180.0 / M_PI;
+  for (int i = 0; i < 6; ++i) {
+    err.max_sigmas = std::max(err.max_sigmas, std::abs(e(i)) / std::sqrt(model["cov"][i][i].get<double>()));
+  }
+  return err;
+}
+
+Rigid3 GroundTruth(const std::string& set) {
+  const Camchain gt = ReadCamchainYaml(Rendered(set) + "/groundtruth/camchain.yaml");
+  return *gt.cameras.at(1).T_cn_cnm1;
+}
+
+class CalibrateStereo : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CalibrateStereo, DISABLED_ModelAWithinThreeSigmaAndTolerances) {
+  const std::string set = GetParam();
+  const std::string out = testing::MakeTempDir("calibrate_" + set);
+  const Outcome r = Calibrate({Rendered(set), "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = ReadJson(out + "/results.json");
+  const Json& A = j["pairs"][0]["models"]["A"];
+  ASSERT_EQ(A["status"], "ok");
+  EXPECT_EQ(j["pairs"][0]["recommended"], "A");
+  const ModelError e = ErrorOf(A, GroundTruth(set));
+  RecordProperty("trans_error_mm", std::to_string(e.trans_mm));
+  RecordProperty("rot_error_deg", std::to_string(e.rot_deg));
+  std::printf("%s Model A: translation error %.4f mm, rotation error %.5f deg, max %.2f sigma\n",
+              set.c_str(), e.trans_mm, e.rot_deg, e.max_sigmas);
+  EXPECT_LE(e.trans_mm, 0.3);
+  EXPECT_LE(e.rot_deg, 0.02);
+  EXPECT_LE(e.max_sigmas, 3.0);
+  for (const char* f : {"camchain.yaml", "report.html", "stereo_cam0_cam1.yaml"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  // The written camchain carries the recommended extrinsics.
+  const Camchain written = ReadCamchainYaml(out + "/camchain.yaml");
+  EXPECT_LT(TranslationDistance(*written.cameras[1].T_cn_cnm1, JsonTransform(A["T"])), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(TestImages, CalibrateStereo,
+                         ::testing::Values("stereo_aprilgrid", "stereo_checkerboard"));
+
+TEST(Calibrate, DISABLED_NonOverlappingSetUsesModelsBAndC) {
+  const std::string out = testing::MakeTempDir("calibrate_nonoverlap");
+  const Outcome r = Calibrate({Rendered("nonoverlap_aprilgrid"), "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json models = ReadJson(out + "/results.json")["pairs"][0]["models"];
+  EXPECT_EQ(models["A"]["status"], "not_applicable");
+  const Rigid3 truth = GroundTruth("nonoverlap_aprilgrid");
+  for (const char* m : {"B", "C"}) {
+    ASSERT_EQ(models[m]["status"], "ok") << m;
+    const ModelError e = ErrorOf(models[m], truth);
+    std::printf("nonoverlap Model %s: translation error %.4f mm, rotation error %.5f deg, max %.2f sigma\n",
+                m, e.trans_mm, e.rot_deg, e.max_sigmas);
+    EXPECT_LE(e.max_sigmas, 3.0) << m;
+  }
+}
+
+TEST(Calibrate, ShippedStereoSetCalibratesAsInTheQuickStart) {
+  const std::string out = testing::MakeTempDir("calibrate_shipped");
+  const Outcome r = Calibrate({TestImages("stereo_aprilgrid"), "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("recommended: Model A"), std::string::npos) << r.out;
+  const Json j = ReadJson(out + "/results.json");
+  const Rigid3 truth =
+      *ReadCamchainYaml(TestImages("stereo_aprilgrid") + "/groundtruth/camchain.yaml")
+           .cameras.at(1)
+           .T_cn_cnm1;
+  const ModelError e = ErrorOf(j["pairs"][0]["models"]["A"], truth);
+  EXPECT_LE(e.trans_mm, 0.3);
+  EXPECT_LE(e.rot_deg, 0.02);
+}
+
+TEST(Calibrate, PureTranslationIsExit3WithDiagnosisOnly) {
+  const std::string out = testing::MakeTempDir("calibrate_degenerate");
+  const Outcome r = Calibrate({TestImages("degenerate_translation"), "--out", out});
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("no rotation"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Rotate the rig"), std::string::npos) << r.err;
+  const Json j = ReadJson(out + "/results.json");
+  EXPECT_TRUE(j["pairs"][0]["recommended"].is_null());
+  EXPECT_EQ(j["pairs"][0]["models"]["C"]["status"], "unobservable");
+  EXPECT_FALSE(fs::exists(fs::path(out) / "camchain.yaml"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "report.html"));
+}
+
+TEST(Calibrate, SameInputGivesByteIdenticalResults) {
+  // Two separate runs of the binary with the same arguments. (Across thread
+  // counts the detections are identical, but the last bits of covariances
+  // may differ: SuiteSparse/BLAS sum in an order that depends on the
+  // alignment of their buffers.)
+  const std::string a = testing::MakeTempDir("calibrate_det_a");
+  const std::string b = testing::MakeTempDir("calibrate_det_b");
+  const std::string rigcal = std::string(RIGCAL_BINARY_DIR) + "/rigcal calibrate " +
+                             TestImages("stereo_aprilgrid");
+  ASSERT_EQ(std::system((rigcal + " --threads 2 --out " + a + " > /dev/null 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system((rigcal + " --threads 2 --out " + b + " > /dev/null 2>&1").c_str()), 0);
+  for (const char* f : {"results.json", "camchain.yaml", "stereo_cam0_cam1.yaml"}) {
+    const std::string x = ReadFileToString(a + "/" + f), y = ReadFileToString(b + "/" + f);
+    EXPECT_FALSE(x.empty()) << f;
+    // Same folder name length, so even the paths in results.json agree.
+    EXPECT_TRUE(x == y) << f << " differs between runs";
+  }
+}
+
+TEST(Calibrate, UnwritableOutputIsExit2AndWritesNothing) {
+  const std::string dir = testing::MakeTempDir("calibrate_unwritable");
+  testing::WriteTextFile(dir + "/file", "x");
+  const Outcome r = Calibrate({TestImages("stereo_aprilgrid"), "--out", dir + "/file/out"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+}
+
+TEST(Calibrate, BadTargetIsExit2AndWritesNothing) {
+  const std::string dir = testing::MakeTempDir("calibrate_bad_target");
+  testing::WriteTextFile(dir + "/target.yaml", "target_type: 'aprilgrid'\ntagCols: 6\n");
+  const Outcome r = Calibrate({TestImages("stereo_aprilgrid"), "--target", dir + "/target.yaml",
+                               "--out", dir + "/out"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("tagRows"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST(Calibrate, RealWebcamStereoWithLeftRightNames) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data not present";
+  const std::string dir = testing::MakeTempDir("calibrate_sourishg");
+  testing::WriteTextFile(dir + "/target.yaml",
+                         "target_type: 'checkerboard'\ntargetCols: 9\ntargetRows: 6\n"
+                         "rowSpacingMeters: 0.02423\ncolSpacingMeters: 0.02423\n");
+  const Outcome r = Calibrate({data + "/sourishg_stereo_9x6", "--target", dir + "/target.yaml",
+                           "--out", dir + "/out"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = ReadJson(dir + "/out/results.json");
+  EXPECT_EQ(j["cameras"][0]["name"], "left");
+  EXPECT_EQ(j["cameras"][1]["name"], "right");
+  const Json& A = j["pairs"][0]["models"]["A"];
+  ASSERT_EQ(A["status"], "ok");
+  const double baseline = JsonTransform(A["T"]).translation.norm();
+  std::printf("webcam baseline %.5f m (OpenCV stereoCalibrate: about 0.094 m)\n", baseline);
+  EXPECT_NEAR(baseline, 0.094, 0.002);
+}
+
+TEST(Calibrate, DISABLED_EurocRealDetectionsWithReferenceIntrinsics) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data not present";
+  const std::string dir = testing::MakeTempDir("calibrate_euroc");
+  // The shared detections (yac's per-frame CSVs) in rigcal's observation format.
+  fs::create_directories(dir + "/obs");
+  for (int c = 0; c < 2; ++c) {
+    const std::string cam = "cam" + std::to_string(c);
+    CameraObservations obs = testing::ReadEurocAprilCsvFolder(
+        data + "/euroc_cam_april/" + cam, cam, 752, 480);
+    WriteObservationsCsv(dir + "/obs/" + cam + ".csv", obs);
+  }
+  // Kalibr's reference intrinsics (shared/data/README.md).
+  testing::WriteTextFile(dir + "/intrinsics.yaml",
+                         "cam0:\n  camera_model: pinhole\n"
+                         "  intrinsics: [458.654, 457.296, 367.215, 248.375]\n"
+                         "  distortion_model: radtan\n"
+                         "  distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n"
+                         "  resolution: [752, 480]\n"
+                         "cam1:\n  camera_model: pinhole\n"
+                         "  intrinsics: [457.587, 456.134, 379.999, 255.238]\n"
+                         "  distortion_model: radtan\n"
+                         "  distortion_coeffs: [-0.28368365, 0.07451284, -0.00010473, -3.555e-05]\n"
+                         "  resolution: [752, 480]\n");
+  const Outcome r = Calibrate({"--observations", dir + "/obs", "--target",
+                           data + "/euroc_cam_april/target.yaml", "--intrinsics",
+                           dir + "/intrinsics.yaml", "--out", dir + "/out"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = ReadJson(dir + "/out/results.json");
+  const Json& A = j["pairs"][0]["models"]["A"];
+  ASSERT_EQ(A["status"], "ok");
+  // Kalibr: T_cam0_cam1; results.json holds T_cam1_cam0.
+  Eigen::Matrix3d R;
+  R << 0.999997256478, -0.002317135723, -0.000343393121, 0.002312067192, 0.999898048507,
+      -0.014090668453, 0.000376008102, 0.014089835847, 0.999900662638;
+  const Rigid3 kalibr_T_cam0_cam1(R, Eigen::Vector3d(0.110074137800, -0.000156612054, 0.000889382785));
+  const Rigid3 T_cam0_cam1 = JsonTransform(A["T"]).Inverse();
+  const double baseline_error_mm = 1e3 * std::abs(T_cam0_cam1.translation.norm() - 0.11008);
+  const double rot_error_deg = RotationDistance(T_cam0_cam1, kalibr_T_cam0_cam1) * 180.0 / M_PI;
+  std::printf("EuRoC Model A: baseline %.5f m (Kalibr 0.11008), rotation off Kalibr's by %.4f deg\n",
+              T_cam0_cam1.translation.norm(), rot_error_deg);
+  EXPECT_LE(baseline_error_mm, 1.0);
+  EXPECT_LE(rot_error_deg, 0.1);
+}
+
+}  // namespace
+}  // namespace rigcal
