@@ -12,6 +12,7 @@
 #include "rigcal/cli/commands.h"
 #include "rigcal/cli/detect_command.h"
 #include "rigcal/cli/render_command.h"
+#include "rigcal/cli/simulate_command.h"
 
 namespace {
 
@@ -32,7 +33,8 @@ const std::vector<Command>& Commands() {
        rigcal::cli::RunDetect},
       {"render", "render a synthetic dataset with ground truth from a scene file",
        rigcal::cli::RunRender},
-      {"simulate", "Monte Carlo of the paper's three models (its Fig. 4)", {}},
+      {"simulate", "Monte Carlo of the paper's three models (its Fig. 4)",
+       rigcal::cli::RunSimulate},
       {"bench", "speed and accuracy benchmarks against peer tools", {}},
   };
   return commands;

@@ -71,6 +71,31 @@ void FillPlotData(const Camera& camera, const CameraObservations& obs,
   }
 }
 
+// Where a pair's recommended model was adjusted at pixel level with the
+// intrinsics refined, its intrinsics are the ones consistent with the
+// extrinsics written: they replace the per-camera calibration (each camera
+// takes them from the first such pair it belongs to).
+void AdoptAdjustedIntrinsics(CalibrationReport* report) {
+  std::vector<bool> adopted(report->cameras.size(), false);
+  for (const PairReport& p : report->pairs) {
+    const ModelReport* m = p.Recommended();
+    if (m == nullptr || m->adjusted_cameras.size() != 2) continue;
+    const int index[2] = {p.camera_a, p.camera_b};
+    for (int k = 0; k < 2; ++k) {
+      CameraReport& cam = report->cameras[index[k]];
+      if (adopted[index[k]] || cam.intrinsics_given) continue;
+      adopted[index[k]] = true;
+      cam.camera = m->adjusted_cameras[k];
+      cam.reprojection_rms_px = m->adjusted_rms_px[k];
+      const Eigen::MatrixXd& cov = m->adjusted_intrinsics_cov[k];
+      if (cov.rows() == static_cast<int>(cam.camera.params.size())) {
+        cam.params_sigma.clear();
+        for (int i = 0; i < cov.rows(); ++i) cam.params_sigma.push_back(std::sqrt(cov(i, i)));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void CalibrateOptions::Check() const {
@@ -112,6 +137,7 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
 
   const Clock::time_point t_intrinsics = Clock::now();
   std::vector<CameraBoardPoses> poses(n);
+  std::vector<Eigen::MatrixXd> intrinsics_cov(n);  // empty: given (exact) intrinsics
   for (int i = 0; i < n; ++i) {
     const CameraObservations& obs = input.cameras[i];
     if (CountBoardObservations(obs) == 0) {
@@ -146,6 +172,12 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
         continue;
       }
       cam.camera = r.camera;
+      intrinsics_cov[i] = r.covariance;
+      if (r.covariance.size() == 0) {
+        report.warnings.push_back(obs.camera_name +
+                                  ": intrinsics covariance unavailable; the extrinsics' "
+                                  "sigmas treat the intrinsics as exact");
+      }
       const Eigen::VectorXd sd = r.StdDev();
       cam.params_sigma.assign(sd.data(), sd.data() + sd.size());
       for (const RejectedFrame& f : r.rejected) cam.rejected_frames.push_back(f.frame_id + ": " + f.reason);
@@ -163,10 +195,20 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   report.times.intrinsics_s = SecondsSince(t_intrinsics);
 
   const Clock::time_point t_extrinsics = Clock::now();
+  std::vector<internal::PairCamera> pair_cameras(n);
+  for (int i = 0; i < n; ++i) {
+    pair_cameras[i].index = i;
+    pair_cameras[i].camera = &report.cameras[i].camera;
+    pair_cameras[i].observations = &input.cameras[i];
+    pair_cameras[i].poses = &poses[i];
+    pair_cameras[i].intrinsics_cov = intrinsics_cov[i];
+    pair_cameras[i].intrinsics_given = report.cameras[i].intrinsics_given;
+  }
   for (int i = 0; i + 1 < n; ++i) {
     report.pairs.push_back(
-        internal::CalibratePair(input.targets, poses[i], poses[i + 1], i, i + 1, options));
+        internal::CalibratePair(input.targets, pair_cameras[i], pair_cameras[i + 1], options));
   }
+  AdoptAdjustedIntrinsics(&report);
   report.times.extrinsics_s = SecondsSince(t_extrinsics);
   return report;
 }

@@ -1,6 +1,7 @@
 #include "pair_models.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -9,6 +10,7 @@
 #include "rigcal/estimation/model_ax_yb.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/pose/frame_sync.h"
+#include "rigcal/rig/rig_bundle_adjustment.h"
 #include "rigcal/uncertainty/table1_prediction.h"
 
 namespace rigcal::internal {
@@ -55,10 +57,72 @@ constexpr int kMinPosePairs = 1;
 constexpr int kMinPosePairsB = 2;
 constexpr int kMinMotions = 2;
 
-ModelReport RunModelA(const CameraBoardPoses& a, const CameraBoardPoses& b,
+// Pixel-level maximum likelihood for Models A (kIndependent: a board pose per
+// frame) and B (kRigid: static boards, the board-to-board transform an
+// unknown): a joint bundle adjustment over both cameras' corners, started
+// from the pose-level estimate, with the intrinsics refined when they were
+// calibrated. Its covariance accounts for the intrinsics' uncertainty, which
+// the pose-level estimate (poses conditioned on fixed intrinsics) cannot.
+// Leaves `m` as it is when the adjustment fails (reported in the message).
+void RefineAtPixelLevel(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+                        BoardTopology topology, int reference_board,
+                        const CalibrateOptions& options, ModelReport* m) {
+  RigBundleAdjustmentOptions ro;
+  ro.board_topology = topology;
+  ro.reference_board_id = reference_board;
+  ro.refine_intrinsics = {!a.intrinsics_given, !b.intrinsics_given};
+  ro.pose_options = options.pose_options;
+  RigInitialGuess guess;
+  guess.T_cam_cam0 = {Rigid3::Identity(), m->estimate.T_a_b.Inverse()};
+  const RigBundleAdjustmentResult r = RunRigBundleAdjustment(
+      {*a.camera, *b.camera}, {*a.observations, *b.observations}, targets, guess, ro);
+  if (!r.IsUsable()) {
+    m->estimate.message += " Pixel-level adjustment not used: " + r.message;
+    return;
+  }
+  const std::string pose_level = m->estimate.message;
+  const Rigid3 closed_form = m->estimate.T_a_b_closed_form;
+  const Rigid3 T_w_v = m->estimate.T_w_v;
+  const Matrix6d cov_w_v = m->estimate.cov_w_v;
+  m->estimate = r.Pair(0, 1);
+  m->estimate.T_a_b_closed_form = closed_form;
+  if (topology == BoardTopology::kRigid) {
+    // T_w_v: the pose-level value (the adjustment's board transform is reported in its message).
+    m->estimate.T_w_v = T_w_v;
+    m->estimate.cov_w_v = cov_w_v;
+    for (const RigBoardResult& board : r.boards) {
+      if (board.board_id != r.reference_board_id) {
+        m->estimate.T_w_v = board.T_ref_board;
+        m->estimate.cov_w_v = board.cov;
+        break;
+      }
+    }
+  }
+  // No timings here: results.json must be the same for the same input.
+  char summary[256];
+  std::snprintf(summary, sizeof(summary),
+                "pixel-level bundle adjustment: %d frames, %d corners (%d rejected), RMS %.3f "
+                "px, chi2/dof %.2f, intrinsics %s",
+                r.num_frames_used, r.num_corners_used, r.num_corners_rejected, r.rms_px,
+                r.chi2_per_dof, a.intrinsics_given && b.intrinsics_given ? "fixed" : "refined");
+  m->estimate.message = std::string(summary) + " (pose level: " + pose_level + ")";
+  m->method = "pixel-level bundle adjustment";
+  for (const RigCameraResult& c : r.cameras) {
+    m->adjusted_cameras.push_back(c.camera);
+    m->adjusted_rms_px.push_back(c.rms_px);
+    m->adjusted_intrinsics_cov.push_back(c.intrinsics_cov);
+  }
+  m->status = StatusOf(m->estimate);
+  m->reason = m->status == ModelStatus::kOk ? "" : ReasonOf(m->estimate);
+}
+
+ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const PairCamera& cb,
                       const CalibrateOptions& options) {
+  const CameraBoardPoses& a = *ca.poses;
+  const CameraBoardPoses& b = *cb.poses;
   ModelReport m;
   m.model = 'A';
+  m.method = "pose-level maximum likelihood";
   const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   std::vector<PosePair> pairs;
   for (const auto& [board, frames] : fa) {
@@ -77,13 +141,19 @@ ModelReport RunModelA(const CameraBoardPoses& a, const CameraBoardPoses& b,
   if (m.status != ModelStatus::kOk) m.reason = ReasonOf(m.estimate);
   const Rigid3 X = m.estimate.IsUsable() ? m.estimate.T_a_b : m.estimate.T_a_b_closed_form;
   m.prediction = PredictModelA(pairs, X);
+  if (m.status == ModelStatus::kOk && options.pixel_level) {
+    RefineAtPixelLevel(targets, ca, cb, BoardTopology::kIndependent, -1, options, &m);
+  }
   return m;
 }
 
-ModelReport RunModelB(const CameraBoardPoses& a, const CameraBoardPoses& b,
+ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const PairCamera& cb,
                       const CalibrateOptions& options) {
+  const CameraBoardPoses& a = *ca.poses;
+  const CameraBoardPoses& b = *cb.poses;
   ModelReport m;
   m.model = 'B';
+  m.method = "pose-level maximum likelihood";
   const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   // The pair of different boards (a sees p, b sees q) with the most common frames.
   int best_p = -1, best_q = -1, best_n = 0;
@@ -109,13 +179,19 @@ ModelReport RunModelB(const CameraBoardPoses& a, const CameraBoardPoses& b,
   const Rigid3 X = m.estimate.IsUsable() ? m.estimate.T_a_b : m.estimate.T_a_b_closed_form;
   m.prediction = PredictModelB(pairs, X, m.estimate.T_w_v);
   m.theta = m.prediction.theta;
+  if (m.status == ModelStatus::kOk && options.pixel_level) {
+    RefineAtPixelLevel(targets, ca, cb, BoardTopology::kRigid, best_p, options, &m);
+  }
   return m;
 }
 
-ModelReport RunModelC(const CameraBoardPoses& a, const CameraBoardPoses& b,
+ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
                       const CalibrateOptions& options) {
+  const CameraBoardPoses& a = *ca.poses;
+  const CameraBoardPoses& b = *cb.poses;
   ModelReport m;
   m.model = 'C';
+  m.method = "maximum likelihood on board odometry";
   const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   // The boards (any, equal or not) with the most frames seen by both cameras.
   int best_p = -1, best_q = -1, best_n = 0;
@@ -130,7 +206,8 @@ ModelReport RunModelC(const CameraBoardPoses& a, const CameraBoardPoses& b,
     m.reason = "fewer than 3 frames with board poses in both cameras: no relative motions";
     return m;
   }
-  const ModelCInput in = MakeMotionPairs(a, best_p, b, best_q, options.odometry_options);
+  const ModelCInput in = MakeMotionPairs(a, best_p, b, best_q, options.odometry_options,
+                                         ca.intrinsics_cov, cb.intrinsics_cov);
   m.num_measurements = static_cast<int>(in.motions.size());
   for (const MotionPair& mp : in.motions) m.theta.push_back(RotationAngle(mp.a.pose));
   if (m.num_measurements < kMinMotions) {
@@ -148,13 +225,13 @@ ModelReport RunModelC(const CameraBoardPoses& a, const CameraBoardPoses& b,
 
 }  // namespace
 
-PairReport CalibratePair(const TargetSet& /*targets*/, const CameraBoardPoses& a,
-                         const CameraBoardPoses& b, int index_a, int index_b,
+PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
                          const CalibrateOptions& options) {
   PairReport pair;
-  pair.camera_a = index_a;
-  pair.camera_b = index_b;
-  pair.models = {RunModelA(a, b, options), RunModelB(a, b, options), RunModelC(a, b, options)};
+  pair.camera_a = a.index;
+  pair.camera_b = b.index;
+  pair.models = {RunModelA(targets, a, b, options), RunModelB(targets, a, b, options),
+                 RunModelC(a, b, options)};
   Recommend(options, &pair);
   return pair;
 }

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -29,10 +31,27 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// Creates OUTDIR if needed and proves it writable, before any work is done,
-// so that a bad --out fails fast with nothing written.
-void PrepareOutputFolder(const std::string& out_dir) {
+// Removes the folders PrepareOutputFolder created, as long as they are
+// empty: a run that fails with exit status 2 leaves no trace in OUTDIR.
+void RemoveCreatedFolders(const std::vector<fs::path>& created) {
   std::error_code ec;
+  for (const fs::path& p : created) {
+    if (!fs::is_empty(p, ec) || ec) return;
+    fs::remove(p, ec);
+  }
+}
+
+// Creates OUTDIR if needed and proves it writable, before any work is done,
+// so that a bad --out fails fast with nothing written. Returns the folders
+// it created, deepest first (for RemoveCreatedFolders).
+std::vector<fs::path> PrepareOutputFolder(const std::string& out_dir) {
+  std::vector<fs::path> created;
+  std::error_code ec;
+  for (fs::path p = fs::absolute(out_dir, ec); !ec && !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
+    created.push_back(p);
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) {
     throw InputError(out_dir, "--out",
@@ -40,8 +59,14 @@ void PrepareOutputFolder(const std::string& out_dir) {
                          "; choose a writable location");
   }
   const std::string probe = (fs::path(out_dir) / ".rigcal_write_test").string();
-  WriteFileAtomically(probe, "");
+  try {
+    WriteFileAtomically(probe, "");
+  } catch (const InputError&) {
+    RemoveCreatedFolders(created);
+    throw;
+  }
   fs::remove(probe, ec);
+  return created;
 }
 
 CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::string>& models,
@@ -95,6 +120,88 @@ std::string UnobservableMessage(const CalibrationReport& report) {
   return msg + " see results.json";
 }
 
+// A camera whose every image was skipped cannot be calibrated: say so with
+// the first image's reason (the skip warnings are not printed on exit 2).
+void ThrowIfACameraHasNoReadableImage(const Dataset& dataset, const DatasetDetection& detection) {
+  for (int c = 0; c < dataset.NumCameras(); ++c) {
+    const int n = detection.num_images[c];
+    if (n == 0 || detection.num_unreadable[c] < n) continue;
+    const std::string folder = dataset.cameras[c].folder;
+    std::string example;
+    for (const std::string& w : detection.warnings) {
+      if (w.rfind("skipped " + folder, 0) == 0) {
+        example = " (" + w.substr(8, w.find("; replace") - 8) + ")";
+        break;
+      }
+    }
+    throw InputError(folder, "",
+                     "all " + std::to_string(n) + " images were skipped as unreadable" + example +
+                         "; give the camera readable 8-bit images of one size");
+  }
+}
+
+// Everything after the checks of RunCalibrate: detection (or the given
+// observations), calibration, and the output files.
+int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& observations_dir,
+                            int threads, const CalibrateOptions& options,
+                            const std::string& out_dir, CalibrationInput* input) {
+  const Clock::time_point t_detect = Clock::now();
+  if (!observations_dir.empty()) {
+    input->cameras = ReadObservationsFolder(observations_dir);
+  } else {
+    DatasetDetectionOptions detect_options;
+    detect_options.num_threads = threads;
+    DatasetDetection detection = DetectDataset(*dataset, input->targets, detect_options);
+    ThrowIfACameraHasNoReadableImage(*dataset, detection);
+    input->cameras = std::move(detection.cameras);
+    input->warnings = std::move(detection.warnings);
+  }
+  const FrameSynchronization sync = SynchronizeFrames(input->cameras);
+  const std::vector<std::string> partial = sync.PartialFrameIds();
+  if (!partial.empty()) {
+    std::string w = std::to_string(partial.size()) + " frame(s) are missing in some cameras:";
+    for (size_t i = 0; i < partial.size() && i < 8; ++i) w += " " + partial[i];
+    input->warnings.push_back(w + (partial.size() > 8 ? " ..." : ""));
+  }
+  const double detection_s = std::chrono::duration<double>(Clock::now() - t_detect).count();
+
+  CalibrationReport report = Calibrate(*input, options);
+  report.times.detection_s = detection_s;
+
+  const Clock::time_point t_report = Clock::now();
+  const fs::path out(out_dir);
+  if (!report.AllPairsCalibrated()) {
+    WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
+    std::cout << ConsoleSummary(report);
+    std::cerr << "rigcal calibrate: " << UnobservableMessage(report) << "\n";
+    return static_cast<int>(ExitCode::kUnobservable);
+  }
+  // All files are written as one: a full disk or a failing write leaves the
+  // previous run's outputs complete and unchanged.
+  std::vector<std::pair<std::string, std::string>> files;
+  const std::string camchain_path = (out / "camchain.yaml").string();
+  try {
+    files.emplace_back(camchain_path, CamchainYamlToString(CamchainFromReport(report)));
+  } catch (const InputError& e) {
+    throw InputError(camchain_path, e.field(), "cannot write an invalid camchain: " + e.problem());
+  }
+  for (size_t i = 0; i < report.pairs.size(); ++i) {
+    const PairReport& p = report.pairs[i];
+    files.emplace_back((out / ("stereo_" + report.cameras[p.camera_a].name + "_" +
+                               report.cameras[p.camera_b].name + ".yaml"))
+                           .string(),
+                       StereoFileString(report, static_cast<int>(i)));
+  }
+  report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
+  files.emplace_back((out / "report.html").string(), HtmlReportString(report));
+  files.emplace_back((out / "results.json").string(), ResultsJsonString(report));
+  WriteFilesAtomically(files);
+  std::cout << ConsoleSummary(report);
+  std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
+              out_dir.c_str());
+  return static_cast<int>(ExitCode::kOk);
+}
+
 }  // namespace
 
 int RunCalibrate(int argc, char** argv) {
@@ -144,53 +251,14 @@ int RunCalibrate(int argc, char** argv) {
   }
   input.targets = ReadTargetYaml(target_path);
   input.target_file = target_path;
-  PrepareOutputFolder(out_dir);
-
-  const Clock::time_point t_detect = Clock::now();
-  if (!observations_dir.empty()) {
-    input.cameras = ReadObservationsFolder(observations_dir);
-  } else {
-    DatasetDetectionOptions detect_options;
-    detect_options.num_threads = threads;
-    DatasetDetection detection = DetectDataset(*dataset, input.targets, detect_options);
-    input.cameras = std::move(detection.cameras);
-    input.warnings = std::move(detection.warnings);
+  const std::vector<fs::path> created = PrepareOutputFolder(out_dir);
+  try {
+    return DetectCalibrateAndWrite(std::move(dataset), observations_dir, threads, options,
+                                   out_dir, &input);
+  } catch (...) {
+    RemoveCreatedFolders(created);
+    throw;
   }
-  const FrameSynchronization sync = SynchronizeFrames(input.cameras);
-  const std::vector<std::string> partial = sync.PartialFrameIds();
-  if (!partial.empty()) {
-    std::string w = std::to_string(partial.size()) + " frame(s) are missing in some cameras:";
-    for (size_t i = 0; i < partial.size() && i < 8; ++i) w += " " + partial[i];
-    input.warnings.push_back(w + (partial.size() > 8 ? " ..." : ""));
-  }
-  const double detection_s = std::chrono::duration<double>(Clock::now() - t_detect).count();
-
-  CalibrationReport report = Calibrate(input, options);
-  report.times.detection_s = detection_s;
-
-  const Clock::time_point t_report = Clock::now();
-  const fs::path out(out_dir);
-  if (!report.AllPairsCalibrated()) {
-    WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
-    std::cout << ConsoleSummary(report);
-    std::cerr << "rigcal calibrate: " << UnobservableMessage(report) << "\n";
-    return static_cast<int>(ExitCode::kUnobservable);
-  }
-  WriteCamchainYaml((out / "camchain.yaml").string(), CamchainFromReport(report));
-  for (size_t i = 0; i < report.pairs.size(); ++i) {
-    const PairReport& p = report.pairs[i];
-    WriteFileAtomically((out / ("stereo_" + report.cameras[p.camera_a].name + "_" +
-                                report.cameras[p.camera_b].name + ".yaml"))
-                            .string(),
-                        StereoFileString(report, static_cast<int>(i)));
-  }
-  report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
-  WriteFileAtomically((out / "report.html").string(), HtmlReportString(report));
-  WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
-  std::cout << ConsoleSummary(report);
-  std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
-              out_dir.c_str());
-  return static_cast<int>(ExitCode::kOk);
 }
 
 }  // namespace rigcal::cli

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,8 +12,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "rigcal/cli/command.h"
 #include "rigcal/report/plots.h"
@@ -27,9 +26,9 @@ constexpr double kDeg = M_PI / 180.0;
 
 const std::vector<std::string>& ConfigKeys() {
   static const std::vector<std::string> keys = {
-      "trials",        "poses",         "thetas_deg", "axes",   "t_norm_m",
-      "xi_norm_m",     "eta_norm_m",    "sigma_rot_rad", "sigma_trans_m", "models",
-      "init",          "seed",          "threads",    "max_iterations", "opencv"};
+      "trials",    "poses",      "thetas_deg",    "axes",           "t_norm_m",
+      "xi_norm_m", "eta_norm_m", "sigma_rot_rad", "sigma_trans_m",  "models",
+      "init",      "seed",       "threads",       "max_iterations", "opencv"};
   return keys;
 }
 
@@ -128,16 +127,16 @@ void PrintSummary(const SimulationResult& r, std::ostream& out) {
   for (MlModel m : o.models) {
     out << "\nModel " << MlModelName(m)
         << ": RMSE of |xi| (mm), rigcal ML vs sqrt(CRB) and Table I\n";
-    std::snprintf(buf, sizeof(buf), "%7s %10s %10s %8s %10s %7s %7s\n", "theta", "RMSE",
-                  "sqrt(CRB)", "ratio", "Table I", "failed", "weak");
+    std::snprintf(buf, sizeof(buf), "%7s %10s %10s %8s %10s %10s %7s %7s\n", "theta", "RMSE",
+                  "sqrt(CRB)", "ratio", "Table I", "(1/S sum)", "failed", "weak");
     out << buf;
     for (const SimulationRow& row : r.rows) {
       if (row.model != m || row.is_peer) continue;
-      std::snprintf(buf, sizeof(buf), "%6.1f° %10s %10s %8.3f %10s %6.1f%% %6.1f%%\n",
+      std::snprintf(buf, sizeof(buf), "%6.1f° %10s %10s %8.3f %10s %10s %6.1f%% %6.1f%%\n",
                     row.theta / kDeg, Mm(row.rmse_xi_norm).c_str(),
                     Mm(row.sqrt_crb_xi_norm).c_str(), row.rmse_xi_norm / row.sqrt_crb_xi_norm,
-                    Mm(row.table1_sigma_xi_norm).c_str(), 100.0 * row.failed / row.trials,
-                    100.0 * row.weak / row.trials);
+                    Mm(row.table1_mean_sigma_xi_norm).c_str(), Mm(row.table1_sigma_xi_norm).c_str(),
+                    100.0 * row.failed / row.trials, 100.0 * row.weak / row.trials);
       out << buf;
     }
   }
@@ -267,7 +266,7 @@ std::string SimulationPlotPng(const SimulationResult& result) {
     const std::string name = MlModelName(m);
     rmse.name = name + " RMSE (ML)";
     crb.name = name + " sqrt(CRB)";
-    table1.name = name + " Table I";
+    table1.name = name + " Table I";  // the mean reading (monte_carlo.h)
     for (const SimulationRow& row : result.rows) {
       if (row.model != m || row.is_peer) continue;
       const double deg = row.theta / kDeg;
@@ -276,13 +275,13 @@ std::string SimulationPlotPng(const SimulationResult& result) {
       crb.x.push_back(deg);
       crb.y.push_back(1e3 * row.sqrt_crb_xi_norm);
       table1.x.push_back(deg);
-      table1.y.push_back(1e3 * row.table1_sigma_xi_norm);
+      table1.y.push_back(1e3 * row.table1_mean_sigma_xi_norm);
     }
     rmse.colour = crb.colour = table1.colour = colour++;
     rmse.line_style = 1;
-    crb.line_style = 2;
+    crb.line_style = 3;
     crb.markers = false;
-    table1.line_style = 3;
+    table1.line_style = 2;
     table1.markers = false;
     series.push_back(rmse);
     series.push_back(crb);
@@ -301,7 +300,7 @@ std::string SimulationPlotPng(const SimulationResult& result) {
   close.log_y = false;
   close.x_min = 40.0;
   close.x_max = 140.0;
-  close.legend = false;
+  close.legend = false;  // one legend for both panels (the first's)
   // The close-up's y range: the measured RMSE inside 40-140 deg (the predictions may leave it).
   double hi = 0.0;
   for (const auto& s : series) {
@@ -319,8 +318,7 @@ std::string SimulationPlotPng(const SimulationResult& result) {
   style.height_px = 520;
   style.title = std::string("Monte Carlo of Models A, B, C (") +
                 RotationAxesName(result.options.scenario.axes) + " rotation axes, " +
-                std::to_string(result.options.trials) +
-                " trials per theta): solid ML RMSE, dashed sqrt(CRB), long dashes Table I";
+                std::to_string(result.options.trials) + " trials per theta)";
   return LinePlotPng({full, close}, style);
 }
 
@@ -339,8 +337,8 @@ int RunSimulate(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output folder (created if missing)")->required();
   auto* trials_opt = app.add_option("--trials", trials, "trials per theta (default 1000)");
-  auto* thetas_opt = app.add_option("--thetas", thetas_deg, "rotation magnitudes, degrees")
-                         ->delimiter(',');
+  auto* thetas_opt =
+      app.add_option("--thetas", thetas_deg, "rotation magnitudes, degrees")->delimiter(',');
   auto* axes_opt = app.add_option("--axes", axes, "rotation axes: random or perpendicular (to xi)")
                        ->check(CLI::IsMember({"random", "perpendicular"}));
   auto* threads_opt = app.add_option("--threads", threads, "worker threads (0: all cores)");

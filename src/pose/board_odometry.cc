@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Cholesky>
+
 #include "rigcal/io/dataset.h"
 #include "rigcal/util/error.h"
 
@@ -42,6 +44,38 @@ std::vector<std::pair<int, int>> MaximumSpanningForest(const Eigen::MatrixXd& we
   }
   std::sort(edges.begin(), edges.end());
   return edges;
+}
+
+// Symmetrises `cov` and checks that it is positive definite. A forest of
+// motions of positive definite poses is, but round-off can break that when the
+// intrinsics term dominates: then a ridge of up to 1e-9 of the mean diagonal
+// is added. CheckError when even that fails (e.g. the pairs form a cycle).
+void EnsurePositiveDefinite(const char* camera, Eigen::MatrixXd* cov) {
+  *cov = 0.5 * (*cov + cov->transpose());
+  if (cov->size() == 0) return;
+  const double mean_diagonal = cov->diagonal().mean();
+  for (double ridge : {0.0, 1e-15, 1e-12, 1e-9}) {
+    Eigen::MatrixXd candidate = *cov;
+    candidate.diagonal().array() += ridge * mean_diagonal;
+    if (Eigen::LLT<Eigen::MatrixXd>(candidate).info() == Eigen::Success) {
+      *cov = candidate;
+      return;
+    }
+  }
+  RIGCAL_CHECK(false) << "joint motion covariance of camera " << camera
+                      << " is not positive definite";
+}
+
+// The usable poses of `board_id` in frame order.
+std::vector<const BoardPose*> UsablePoses(const CameraBoardPoses& poses, int board_id) {
+  std::vector<const BoardPose*> used;
+  for (const BoardPose& pose : poses.poses) {
+    if (pose.board_id == board_id && pose.IsUsable()) used.push_back(&pose);
+  }
+  std::stable_sort(used.begin(), used.end(), [](const BoardPose* x, const BoardPose* y) {
+    return NaturalLess(x->frame_id, y->frame_id);
+  });
+  return used;
 }
 
 }  // namespace
@@ -99,8 +133,13 @@ std::vector<std::pair<int, int>> SelectMotionPairs(const std::vector<Rigid3>& po
 }
 
 CameraMotions MotionsFromBoardPoses(const std::vector<PoseWithCovariance>& poses,
-                                    const std::vector<std::pair<int, int>>& pairs) {
+                                    const std::vector<std::pair<int, int>>& pairs,
+                                    const Eigen::MatrixXd& joint_pose_cov) {
   const int n = static_cast<int>(poses.size());
+  RIGCAL_CHECK(joint_pose_cov.size() == 0 ||
+               (joint_pose_cov.rows() == 6 * n && joint_pose_cov.cols() == 6 * n))
+      << "joint pose covariance is " << joint_pose_cov.rows() << "x" << joint_pose_cov.cols()
+      << " for " << n << " poses";
   const int k_count = static_cast<int>(pairs.size());
   CameraMotions result;
   // Stacked motion noise = D * stacked pose noise.
@@ -118,22 +157,26 @@ CameraMotions MotionsFromBoardPoses(const std::vector<PoseWithCovariance>& poses
     d.block<6, 6>(6 * k, 6 * from) = -j;
     d.block<6, 6>(6 * k, 6 * to) = j;
   }
-  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) s.block<6, 6>(6 * i, 6 * i) = poses[i].cov;
-  result.joint_cov = d * s * d.transpose();
+  if (joint_pose_cov.size() == 0) {
+    Eigen::MatrixXd s = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+    for (int i = 0; i < n; ++i) s.block<6, 6>(6 * i, 6 * i) = poses[i].cov;
+    result.joint_cov = d * s * d.transpose();
+  } else {
+    result.joint_cov = d * joint_pose_cov * d.transpose();
+  }
   result.joint_cov = 0.5 * (result.joint_cov + result.joint_cov.transpose());
+  if (joint_pose_cov.size() != 0) {
+    for (int k = 0; k < k_count; ++k) {
+      result.motions[k].cov = result.joint_cov.block<6, 6>(6 * k, 6 * k);
+    }
+  }
   return result;
 }
 
 CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
-                                   const BoardOdometryOptions& options) {
-  std::vector<const BoardPose*> used;
-  for (const BoardPose& pose : poses.poses) {
-    if (pose.board_id == board_id && pose.IsUsable()) used.push_back(&pose);
-  }
-  std::stable_sort(used.begin(), used.end(), [](const BoardPose* x, const BoardPose* y) {
-    return NaturalLess(x->frame_id, y->frame_id);
-  });
+                                   const BoardOdometryOptions& options,
+                                   const Eigen::MatrixXd& intrinsics_cov) {
+  const std::vector<const BoardPose*> used = UsablePoses(poses, board_id);
   std::vector<PoseWithCovariance> board_from_cam;
   std::vector<Rigid3> rigid;
   for (const BoardPose* pose : used) {
@@ -141,7 +184,12 @@ CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
     rigid.push_back(board_from_cam.back().pose);
   }
   const auto pairs = SelectMotionPairs(rigid, {}, options);
-  CameraMotions result = MotionsFromBoardPoses(board_from_cam, pairs);
+  CameraMotions result = MotionsFromBoardPoses(
+      board_from_cam, pairs,
+      intrinsics_cov.size() == 0
+          ? Eigen::MatrixXd()
+          : JointCovarianceWithIntrinsics(used, intrinsics_cov, PoseDirection::kBoardFromCam));
+  EnsurePositiveDefinite(poses.camera_name.c_str(), &result.joint_cov);
   for (const auto& [from, to] : pairs) {
     result.frame_pairs.emplace_back(used[from]->frame_id, used[to]->frame_id);
   }
@@ -149,34 +197,44 @@ CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
 }
 
 ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
-                            int board_b, const BoardOdometryOptions& options) {
+                            int board_b, const BoardOdometryOptions& options,
+                            const Eigen::MatrixXd& intrinsics_cov_a,
+                            const Eigen::MatrixXd& intrinsics_cov_b) {
   ModelCInput input;
   std::vector<PoseWithCovariance> poses_a, poses_b;
   std::vector<Rigid3> rigid_a, rigid_b;
-  std::vector<const BoardPose*> used_a;
-  for (const BoardPose& pose : a.poses) {
-    if (pose.board_id == board_a && pose.IsUsable()) used_a.push_back(&pose);
-  }
-  std::stable_sort(used_a.begin(), used_a.end(), [](const BoardPose* x, const BoardPose* y) {
-    return NaturalLess(x->frame_id, y->frame_id);
-  });
-  for (const BoardPose* pose_a : used_a) {
+  std::vector<const BoardPose*> common_a, common_b;
+  for (const BoardPose* pose_a : UsablePoses(a, board_a)) {
     const BoardPose* pose_b = b.Find(pose_a->frame_id, board_b);
     if (pose_b == nullptr || !pose_b->IsUsable()) continue;
     if (!input.frame_ids.empty() && input.frame_ids.back() == pose_a->frame_id) continue;
     input.frame_ids.push_back(pose_a->frame_id);
+    common_a.push_back(pose_a);
+    common_b.push_back(pose_b);
     poses_a.push_back(pose_a->BoardFromCam());
     poses_b.push_back(pose_b->BoardFromCam());
     rigid_a.push_back(poses_a.back().pose);
     rigid_b.push_back(poses_b.back().pose);
   }
   const auto pairs = SelectMotionPairs(rigid_a, rigid_b, options);
-  const CameraMotions motions_a = MotionsFromBoardPoses(poses_a, pairs);
-  const CameraMotions motions_b = MotionsFromBoardPoses(poses_b, pairs);
+  auto joint_poses = [](const std::vector<const BoardPose*>& poses, const Eigen::MatrixXd& cov) {
+    return cov.size() == 0
+               ? Eigen::MatrixXd()
+               : JointCovarianceWithIntrinsics(poses, cov, PoseDirection::kBoardFromCam);
+  };
+  CameraMotions motions_a =
+      MotionsFromBoardPoses(poses_a, pairs, joint_poses(common_a, intrinsics_cov_a));
+  CameraMotions motions_b =
+      MotionsFromBoardPoses(poses_b, pairs, joint_poses(common_b, intrinsics_cov_b));
+  EnsurePositiveDefinite(a.camera_name.c_str(), &motions_a.joint_cov);
+  EnsurePositiveDefinite(b.camera_name.c_str(), &motions_b.joint_cov);
   for (size_t k = 0; k < pairs.size(); ++k) {
     MotionPair m;
     m.a = motions_a.motions[k];
     m.b = motions_b.motions[k];
+    // The diagonal blocks of the (checked) joint covariances.
+    m.a.cov = motions_a.joint_cov.block<6, 6>(6 * k, 6 * k);
+    m.b.cov = motions_b.joint_cov.block<6, 6>(6 * k, 6 * k);
     m.from = pairs[k].first;
     m.to = pairs[k].second;
     input.motions.push_back(m);

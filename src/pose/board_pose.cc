@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "planar_pnp.h"
@@ -67,7 +68,42 @@ bool ComputeCovariance(const Camera& camera, const BoardObservation& observation
   if (ldlt.info() != Eigen::Success || !(s(5) > 0.0)) return false;
   Matrix6d cov = ldlt.solve(Matrix6d::Identity());
   pose->cov = 0.5 * (cov + cov.transpose());
-  return pose->cov.allFinite();
+  // Implicit function theorem on J_p^T W r(pose, params) = 0 (Gauss-Newton
+  // Hessian): d pose / d params = -(J_p^T W J_p)^-1 J_p^T W J_k.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> d_residuals_d_params(
+      2 * n, static_cast<int>(camera.params.size()));
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector2d pixel;
+    Eigen::Matrix<double, 2, Eigen::Dynamic> d_pixel_d_params;
+    if (!camera.Project(pose->T_cam_board * corners[i].point_in_board, &pixel, nullptr,
+                        &d_pixel_d_params)) {
+      return false;
+    }
+    d_residuals_d_params.middleRows<2>(2 * i) = d_pixel_d_params;
+  }
+  pose->d_pose_d_intrinsics =
+      -ldlt.solve(jacobian.transpose() * weights.asDiagonal() * d_residuals_d_params);
+  return pose->cov.allFinite() && pose->d_pose_d_intrinsics.allFinite();
+}
+
+// Symmetrised `cov` with negative eigenvalues (round-off) clipped to 0.
+Eigen::MatrixXd ClipToPsd(const Eigen::MatrixXd& cov) {
+  const Eigen::MatrixXd symmetric = 0.5 * (cov + cov.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(symmetric);
+  RIGCAL_CHECK(eigen.info() == Eigen::Success) << "intrinsics covariance: eigen solver failed";
+  return eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
+         eigen.eigenvectors().transpose();
+}
+
+void CheckIntrinsicsJacobian(const BoardPose& pose, const Eigen::MatrixXd& intrinsics_cov) {
+  RIGCAL_CHECK(pose.HasPose()) << "frame " << pose.frame_id << " board " << pose.board_id
+                               << " has no pose";
+  RIGCAL_CHECK(intrinsics_cov.rows() == intrinsics_cov.cols() &&
+               intrinsics_cov.rows() == pose.d_pose_d_intrinsics.cols())
+      << "intrinsics covariance is " << intrinsics_cov.rows() << "x" << intrinsics_cov.cols()
+      << " but the pose of frame " << pose.frame_id << " has "
+      << pose.d_pose_d_intrinsics.cols() << " intrinsics sensitivities";
+  RIGCAL_CHECK(intrinsics_cov.allFinite()) << "intrinsics covariance not finite";
 }
 
 }  // namespace
@@ -128,6 +164,11 @@ PoseWithCovariance BoardPose::BoardFromCam() const {
   return {T_cam_board.Inverse(), InverseCovariance(T_cam_board, cov)};
 }
 
+Eigen::Matrix<double, 6, Eigen::Dynamic> BoardPose::BoardFromCamIntrinsicsJacobian() const {
+  if (d_pose_d_intrinsics.cols() == 0) return d_pose_d_intrinsics;
+  return -Adjoint(T_cam_board.Inverse()) * d_pose_d_intrinsics;
+}
+
 BoardPose EstimateBoardPose(const Camera& camera, const BoardObservation& observation,
                             const BoardPoseOptions& options, const Rigid3* initial) {
   try {
@@ -166,6 +207,7 @@ BoardPose EstimateBoardPose(const Camera& camera, const BoardObservation& observ
   pose.T_cam_board = T_cam_board;
   if (!ComputeCovariance(camera, observation, options, &pose)) {
     pose.cov.setZero();
+    pose.d_pose_d_intrinsics.resize(6, 0);
     pose.quality = BoardPoseQuality::kFailed;
     pose.message = "singular information matrix";
     return pose;
@@ -252,6 +294,46 @@ CameraBoardPoses EstimateBoardPoses(const Camera& camera, const CameraObservatio
 double BoardPoseNees(const BoardPose& estimate, const Rigid3& T_cam_board_true) {
   const Vector6d e = LogSE3(estimate.T_cam_board * T_cam_board_true.Inverse());
   return e.dot(estimate.cov.ldlt().solve(e));
+}
+
+double BoardPoseNees(const BoardPose& estimate, const Rigid3& T_cam_board_true,
+                     const Eigen::MatrixXd& intrinsics_cov) {
+  const Vector6d e = LogSE3(estimate.T_cam_board * T_cam_board_true.Inverse());
+  return e.dot(CovarianceWithIntrinsics(estimate, intrinsics_cov).ldlt().solve(e));
+}
+
+Matrix6d CovarianceWithIntrinsics(const BoardPose& pose, const Eigen::MatrixXd& intrinsics_cov) {
+  if (intrinsics_cov.size() == 0) return pose.cov;
+  CheckIntrinsicsJacobian(pose, intrinsics_cov);
+  const auto& j = pose.d_pose_d_intrinsics;
+  const Matrix6d cov = pose.cov + j * ClipToPsd(intrinsics_cov) * j.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
+
+Eigen::MatrixXd JointCovarianceWithIntrinsics(const std::vector<const BoardPose*>& poses,
+                                              const Eigen::MatrixXd& intrinsics_cov,
+                                              PoseDirection direction) {
+  const int p = static_cast<int>(poses.size());
+  const bool with_intrinsics = intrinsics_cov.size() > 0;
+  const Eigen::MatrixXd sigma_k = with_intrinsics ? ClipToPsd(intrinsics_cov) : Eigen::MatrixXd();
+  const int n = static_cast<int>(sigma_k.rows());
+  // Stacked J_K (6P x N) and the block-diagonal part, in the requested direction.
+  Eigen::MatrixXd j_k(6 * p, n);
+  Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(6 * p, 6 * p);
+  for (int i = 0; i < p; ++i) {
+    const BoardPose& pose = *poses[i];
+    RIGCAL_CHECK(pose.HasPose()) << "frame " << pose.frame_id << " has no pose";
+    if (with_intrinsics) CheckIntrinsicsJacobian(pose, intrinsics_cov);
+    if (direction == PoseDirection::kCamFromBoard) {
+      joint.block<6, 6>(6 * i, 6 * i) = pose.cov;
+      if (with_intrinsics) j_k.middleRows<6>(6 * i) = pose.d_pose_d_intrinsics;
+    } else {
+      joint.block<6, 6>(6 * i, 6 * i) = pose.BoardFromCam().cov;
+      if (with_intrinsics) j_k.middleRows<6>(6 * i) = pose.BoardFromCamIntrinsicsJacobian();
+    }
+  }
+  if (with_intrinsics) joint += j_k * sigma_k * j_k.transpose();
+  return 0.5 * (joint + joint.transpose());
 }
 
 }  // namespace rigcal

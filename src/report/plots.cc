@@ -16,7 +16,16 @@ namespace rigcal {
 namespace {
 
 // Colour map 0 entries used below (PLplot's default map draws axes in red).
-enum Colour { kBackground = 0, kAxes = 1, kBlue = 2, kOrange = 3, kGrey = 4 };
+enum Colour {
+  kBackground = 0,
+  kAxes = 1,
+  kBlue = 2,
+  kOrange = 3,
+  kGrey = 4,
+  kGreen = 5,
+  kRed = 6,
+  kPurple = 7
+};
 
 // A PLplot stream drawing into a temporary PNG; Finish() returns its bytes.
 class PngCanvas {
@@ -36,6 +45,9 @@ class PngCanvas {
     pls_->scol0(kBlue, 31, 119, 180);
     pls_->scol0(kOrange, 255, 127, 14);
     pls_->scol0(kGrey, 160, 160, 160);
+    pls_->scol0(kGreen, 44, 160, 44);
+    pls_->scol0(kRed, 214, 39, 40);
+    pls_->scol0(kPurple, 148, 103, 189);
     pls_->init();
     pls_->schr(0.0, 0.8);
   }
@@ -64,7 +76,155 @@ class PngCanvas {
   std::unique_ptr<plstream> pls_;
 };
 
+// Data range of one panel: x from the panel or the data; y over the points inside x.
+struct Range {
+  double x0, x1, y0, y1;
+};
+
+Range PanelRange(const LinePanel& panel) {
+  double x0 = panel.x_min, x1 = panel.x_max;
+  if (!std::isfinite(x0) || !std::isfinite(x1)) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& s : panel.series) {
+      for (double x : s.x) {
+        if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+    }
+    if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
+    if (!std::isfinite(x0)) x0 = lo;
+    if (!std::isfinite(x1)) x1 = hi;
+  }
+  if (x1 <= x0) x1 = x0 + 1.0;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& s : panel.series) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double y = s.y[i];
+      if (!(s.x[i] >= x0 && s.x[i] <= x1) || !std::isfinite(y) || (panel.log_y && y <= 0.0)) {
+        continue;
+      }
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+  }
+  if (!std::isfinite(lo)) lo = panel.log_y ? 1.0 : 0.0, hi = panel.log_y ? 10.0 : 1.0;
+  if (panel.log_y) {
+    lo = std::log10(lo);
+    hi = std::log10(hi);
+    const double pad = std::max(0.05 * (hi - lo), 0.05);
+    lo -= pad;
+    hi += pad;
+  } else {
+    const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(0.1 * std::abs(hi), 1e-12);
+    lo = std::min(lo - pad, lo >= 0.0 ? 0.0 : lo - pad);
+    hi += pad;
+  }
+  if (std::isfinite(panel.y_min)) lo = panel.log_y ? std::log10(panel.y_min) : panel.y_min;
+  if (std::isfinite(panel.y_max)) hi = panel.log_y ? std::log10(panel.y_max) : panel.y_max;
+  if (hi <= lo) hi = lo + 1.0;
+  return {x0, x1, lo, hi};
+}
+
+void DrawPanel(plstream& pls, const LinePanel& panel, double vx0, double vx1, double vy0,
+               double vy1) {
+  static const int kPalette[] = {kBlue, kOrange, kGreen, kRed, kPurple, kGrey};
+  static const int kSymbols[] = {4, 17, 13, 2, 5, 11};  // circle, dot, triangle, +, x, diamond
+  const Range r = PanelRange(panel);
+  pls.vpor(vx0, vx1, vy0, vy1);
+  pls.wind(r.x0, r.x1, r.y0, r.y1);
+  pls.lsty(1);
+  pls.col0(kGrey);
+  pls.box("g", 0.0, 0, "g", 0.0, 0);
+  pls.col0(kAxes);
+  pls.box("bcnst", 0.0, 0, panel.log_y ? "bcnstvl" : "bcnstv", 0.0, 0);
+  pls.lab(panel.x_label.c_str(), panel.y_label.c_str(), panel.title.c_str());
+  pls.ssym(0.0, 0.6);
+  // PLplot clips to the viewport: points outside the x range (close-ups) are cut off.
+  for (size_t k = 0; k < panel.series.size(); ++k) {
+    const LineSeries& s = panel.series[k];
+    const int colour = kPalette[((s.colour % 6) + 6) % 6];
+    pls.col0(colour);
+    pls.lsty(std::max(1, std::min(8, s.line_style)));
+    std::vector<PLFLT> xs, ys;
+    const auto flush = [&]() {
+      if (xs.size() >= 2) pls.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      if (s.markers && !xs.empty()) {
+        pls.lsty(1);
+        pls.poin(static_cast<PLINT>(xs.size()), xs.data(), ys.data(),
+                 kSymbols[((s.colour % 6) + 6) % 6]);
+        pls.lsty(std::max(1, std::min(8, s.line_style)));
+      }
+      xs.clear();
+      ys.clear();
+    };
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double y = s.y[i];
+      if (!std::isfinite(s.x[i]) || !std::isfinite(y) || (panel.log_y && y <= 0.0)) {
+        flush();
+        continue;
+      }
+      xs.push_back(s.x[i]);
+      ys.push_back(panel.log_y ? std::log10(y) : y);
+    }
+    flush();
+  }
+  pls.lsty(1);
+}
+
+// Legend of `panel` in the page region [x0, x1] x [y0, y1] (normalised page coordinates): a
+// short line (and marker) and the name per series, top down.
+void DrawLegend(plstream& pls, const LinePanel& panel, double x0, double x1, double y0,
+                double y1) {
+  static const int kPalette[] = {kBlue, kOrange, kGreen, kRed, kPurple, kGrey};
+  static const int kSymbols[] = {4, 17, 13, 2, 5, 11};
+  pls.vpor(x0, x1, y0, y1);
+  pls.wind(0.0, 1.0, 0.0, 1.0);
+  for (size_t k = 0; k < panel.series.size(); ++k) {
+    const LineSeries& s = panel.series[k];
+    const double y = 1.0 - 0.045 * (k + 1);
+    PLFLT lx[2] = {0.0, 0.22}, ly[2] = {y, y};
+    pls.col0(kPalette[((s.colour % 6) + 6) % 6]);
+    pls.lsty(std::max(1, std::min(8, s.line_style)));
+    pls.line(2, lx, ly);
+    pls.lsty(1);
+    if (s.markers) {
+      PLFLT mx[1] = {0.11}, my[1] = {y};
+      pls.poin(1, mx, my, kSymbols[((s.colour % 6) + 6) % 6]);
+    }
+    pls.col0(kAxes);
+    pls.ptex(0.27, y, 1.0, 0.0, 0.0, s.name.c_str());
+  }
+}
+
 }  // namespace
+
+std::string LinePlotPng(const std::vector<LinePanel>& panels, const PlotStyle& style) {
+  RIGCAL_CHECK(!panels.empty()) << "a line plot needs at least one panel";
+  PngCanvas canvas(style);
+  plstream& pls = canvas.pls();
+  pls.adv(0);
+  const int n = static_cast<int>(panels.size());
+  const LinePanel* legend = nullptr;
+  for (const LinePanel& p : panels) {
+    if (p.legend && !p.series.empty() && legend == nullptr) legend = &p;
+  }
+  // Legend in its own column on the right, so that it never hides a curve.
+  const double left = 0.07, gap = 0.07, bottom = 0.12;
+  const double right = legend != nullptr ? 0.80 : 0.98;
+  const double top = style.title.empty() ? 0.92 : 0.84;
+  const double w = (right - left - gap * (n - 1)) / n;
+  for (int i = 0; i < n; ++i) {
+    const double x0 = left + i * (w + gap);
+    DrawPanel(pls, panels[i], x0, x0 + w, bottom, top);
+  }
+  if (legend != nullptr) DrawLegend(pls, *legend, 0.82, 0.99, bottom, top);
+  if (!style.title.empty()) {
+    pls.vpor(0.0, 1.0, 0.0, 1.0);
+    pls.wind(0.0, 1.0, 0.0, 1.0);
+    pls.col0(kAxes);
+    pls.ptex(0.5, 0.96, 1.0, 0.0, 0.5, style.title.c_str());
+  }
+  return canvas.Finish();
+}
 
 std::string ScatterPlotPng(const std::vector<Eigen::Vector2d>& points, const PlotStyle& style) {
   PngCanvas canvas(style);

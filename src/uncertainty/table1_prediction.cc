@@ -25,18 +25,23 @@ double VarianceOfDifferenceNorm(const Eigen::Vector3d& t_a, const Eigen::Vector3
   return ka * ka * var_ta + kb * kb * var_tb;
 }
 
-// Combines independent per-measurement variances: 1/S = sum 1/S_i.
+// Combines the per-measurement variances as the mean variance over the N
+// measurements with a finite prediction, divided by N: the variance of the
+// mean of N equally good measurements. (Summing information instead, 1/S =
+// sum 1/S_i, lets the poses where a formula is near zero dominate: Eq. 21
+// vanishes for t perpendicular to xi because it drops the translations'
+// direction noise; it then predicts 5x below the Cramer-Rao bound.)
 void Combine(TableIPrediction* p) {
-  double info = 0.0;
+  double sum = 0.0;
   for (double s : p->per_measurement_sigma) {
-    if (std::isfinite(s) && s > 0.0) {
-      info += 1.0 / (s * s);
+    if (std::isfinite(s)) {
+      sum += s * s;
       ++p->num_used;
-    } else if (!std::isfinite(s)) {
+    } else {
       ++p->num_degenerate;
     }
   }
-  p->sigma_xi_norm = info > 0.0 ? 1.0 / std::sqrt(info) : kInf;
+  p->sigma_xi_norm = p->num_used > 0 ? std::sqrt(sum / p->num_used / p->num_used) : kInf;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
-# Tests of the estimation module. paper_setup.cc makes the paper's Section V data.
-add_library(rigcal_estimation_testing STATIC paper_setup.cc)
-target_link_libraries(rigcal_estimation_testing PUBLIC rigcal_estimation rigcal_testing)
+# Tests of the estimation module. The paper's Section V data come from the simulation module
+# (rigcal/simulation/paper_scenario.h); monte_carlo_stats.cc accumulates the tests' errors.
+add_library(rigcal_estimation_testing STATIC monte_carlo_stats.cc)
+target_link_libraries(rigcal_estimation_testing PUBLIC rigcal_estimation rigcal_simulation
+  rigcal_testing)
 target_include_directories(rigcal_estimation_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 rigcal_add_test(estimation model_ax_xb_test SRCS model_ax_xb_test.cc

@@ -1,18 +1,17 @@
 // Model C with correlated motions (MotionJointCovariance): board odometry forms motions
 // between consecutive frames, so neighbouring motions share a pose. Data protocol as in
-// paper_setup.h, but the noise is on each camera's absolute poses.
+// rigcal/simulation/paper_scenario.h, but the noise is on each camera's absolute poses.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "paper_setup.h"
+#include "monte_carlo_stats.h"
+#include "rigcal/simulation/paper_scenario.h"
 #include "rigcal/estimation/model_ax_xb.h"
 
 namespace rigcal {
 namespace {
 
-using testing::MakePaperTruth;
-using testing::PaperSetup;
 
 // Board odometry: each camera's absolute poses are measured independently and motions are
 // formed between consecutive frames, so neighbouring motions share a pose and are correlated.
@@ -20,13 +19,13 @@ using testing::PaperSetup;
 // correlation (per-motion covariances only) loses accuracy and misreports its covariance.
 TEST(ModelC, CorrelatedConsecutiveMotions) {
   Random rng(617);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 1.0;
   setup.count = 21;  // poses -> 20 motions
   testing::MonteCarloStats joint_stats, ignored_stats;
   for (int trial = 0; trial < 100; ++trial) {
     const auto truth = MakePaperTruth(setup, rng);  // camera_a = P_w_a of 21 frames
-    const auto poses = testing::MakeModelBPairs(truth, setup, &rng);  // P_w_a, P_v_b
+    const auto poses = MakeModelBPairs(truth, setup, &rng);  // P_w_a, P_v_b
     MotionJointCovariance joint;
     const auto motions = MotionsFromPoses(poses, MotionGraph::kConsecutive, &joint);
     // The bound, from the TRUE motions with the joint covariance.

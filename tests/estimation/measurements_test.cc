@@ -3,19 +3,20 @@
 
 #include <gtest/gtest.h>
 
-#include "paper_setup.h"
+#include "monte_carlo_stats.h"
+#include "rigcal/simulation/paper_scenario.h"
 
 namespace rigcal {
 namespace {
 
 TEST(MotionsFromPoses, JointCovarianceMatchesSampling) {
   Random rng(1000);
-  testing::PaperSetup setup;
+  PaperScenario setup;
   setup.count = 4;
   setup.sigma_rot = 0.01;
   setup.sigma_trans = 0.05;
-  const auto truth = testing::MakePaperTruth(setup, rng);
-  const auto poses = testing::MakeModelBPairs(truth, setup, nullptr);
+  const auto truth = MakePaperTruth(setup, rng);
+  const auto poses = MakeModelBPairs(truth, setup, nullptr);
   for (MotionGraph graph : {MotionGraph::kConsecutive, MotionGraph::kStar}) {
     MotionJointCovariance joint;
     const auto motions = MotionsFromPoses(poses, graph, &joint);
@@ -26,7 +27,7 @@ TEST(MotionsFromPoses, JointCovarianceMatchesSampling) {
     const int samples = 20000;
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(18, 18);
     for (int s = 0; s < samples; ++s) {
-      const auto noisy = testing::MakeModelBPairs(truth, setup, &rng);
+      const auto noisy = MakeModelBPairs(truth, setup, &rng);
       const auto noisy_motions = MotionsFromPoses(noisy, graph);
       Eigen::VectorXd e(18);
       for (int k = 0; k < 3; ++k) {

@@ -1,26 +1,25 @@
-// Model A (AX=B) estimator tests on the paper's Section V setup (paper_setup.h). Monte Carlo
-// tests use fixed seeds and small trial counts and print their measured figures.
+// Model A (AX=B) estimator tests on the paper's Section V setup
+// (rigcal/simulation/paper_scenario.h). Monte Carlo tests use fixed seeds and small trial counts
+// and print their measured figures.
 #include "rigcal/estimation/model_ax_b.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "paper_setup.h"
+#include "monte_carlo_stats.h"
+#include "rigcal/simulation/paper_scenario.h"
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/geometry/rotation.h"
 
 namespace rigcal {
 namespace {
 
-using testing::MakeModelAPairs;
-using testing::MakePaperTruth;
-using testing::PaperSetup;
 
 TEST(ModelA, NoiseFreeRecoversTruth) {
   Random rng(500);
   for (double theta_deg : {0.0, 30.0, 90.0, 180.0}) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = theta_deg * M_PI / 180.0;
     setup.count = 20;
     const auto truth = MakePaperTruth(setup, rng);
@@ -31,7 +30,7 @@ TEST(ModelA, NoiseFreeRecoversTruth) {
     EXPECT_LT(r.chi2, 1e-12);
   }
   // A single pair suffices.
-  PaperSetup setup;
+  PaperScenario setup;
   setup.count = 1;
   const auto truth = MakePaperTruth(setup, rng);
   const EstimationResult r = EstimateModelA(MakeModelAPairs(truth, setup, nullptr));
@@ -41,7 +40,7 @@ TEST(ModelA, NoiseFreeRecoversTruth) {
 
 TEST(ModelA, MaximumLikelihoodAttainsCramerRaoBound) {
   Random rng(501);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = M_PI / 2;
   setup.count = 100;
   testing::MonteCarloStats ml, closed;
@@ -68,7 +67,7 @@ TEST(ModelA, UnequalNoiseFavoursMaximumLikelihood) {
   // Noise levels that differ between frames (boards near and far: sigma x1 to x20) and
   // between the cameras: the unweighted SE(3) mean ignores it, maximum likelihood does not.
   Random rng(502);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = M_PI / 2;
   setup.count = 50;
   testing::MonteCarloStats ml, closed;
@@ -79,10 +78,10 @@ TEST(ModelA, UnequalNoiseFavoursMaximumLikelihood) {
       const Rigid3 w_a = truth.camera_a[i], w_b = w_a * truth.T_a_b;
       const double sa = std::exp(rng.Uniform(0.0, std::log(20.0)));
       const double sb = std::exp(rng.Uniform(0.0, std::log(20.0)));
-      const Matrix6d ca = sa * sa * testing::PaperCovariance(setup);
-      const Matrix6d cb = sb * sb * testing::PaperCovariance(setup);
-      pairs.push_back({{testing::PerturbLeft(w_a, ca, rng), ca},
-                       {testing::PerturbLeft(w_b, cb, rng), cb},
+      const Matrix6d ca = sa * sa * PaperCovariance(setup);
+      const Matrix6d cb = sb * sb * PaperCovariance(setup);
+      pairs.push_back({{PerturbLeft(w_a, ca, rng), ca},
+                       {PerturbLeft(w_b, cb, rng), cb},
                        static_cast<int>(i)});
     }
     const EstimationResult r = EstimateModelA(pairs);
@@ -100,7 +99,7 @@ TEST(ModelA, UnequalNoiseFavoursMaximumLikelihood) {
 
 TEST(ModelA, OutlierIsRejected) {
   Random rng(503);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.count = 30;
   const auto truth = MakePaperTruth(setup, rng);
   auto pairs = MakeModelAPairs(truth, setup, &rng);
@@ -113,7 +112,7 @@ TEST(ModelA, OutlierIsRejected) {
 
 TEST(ModelA, ClosedFormOnlyOption) {
   Random rng(504);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.count = 30;
   const auto truth = MakePaperTruth(setup, rng);
   const auto pairs = MakeModelAPairs(truth, setup, &rng);

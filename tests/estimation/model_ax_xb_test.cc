@@ -1,6 +1,6 @@
-// Model C (AX=XB) estimator tests on the paper's Section V setup (see paper_setup.h for the
-// data protocol). Monte Carlo tests use fixed seeds and small trial counts; each prints its
-// measured figures.
+// Model C (AX=XB) estimator tests on the paper's Section V setup (see
+// rigcal/simulation/paper_scenario.h for the data protocol). Monte Carlo tests use fixed seeds and
+// small trial counts; each prints its measured figures.
 #include "rigcal/estimation/model_ax_xb.h"
 
 #include <gtest/gtest.h>
@@ -8,7 +8,8 @@
 #include <chrono>
 #include <cstdio>
 
-#include "paper_setup.h"
+#include "monte_carlo_stats.h"
+#include "rigcal/simulation/paper_scenario.h"
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/util/error.h"
@@ -16,14 +17,11 @@
 namespace rigcal {
 namespace {
 
-using testing::MakeModelCMotions;
-using testing::MakePaperTruth;
-using testing::PaperSetup;
 
 TEST(ModelC, NoiseFreeRecoversTruthUpTo180Degrees) {
   Random rng(600);
   for (double theta_deg : {5.0, 30.0, 90.0, 150.0, 179.0, 179.999, 180.0}) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = theta_deg * M_PI / 180.0;
     setup.count = 20;
     const auto truth = MakePaperTruth(setup, rng);
@@ -42,7 +40,7 @@ struct McFigures {
   double seconds = 0.0;
 };
 
-McFigures RunMonteCarlo(const PaperSetup& setup, int trials, uint64_t seed) {
+McFigures RunMonteCarlo(const PaperScenario& setup, int trials, uint64_t seed) {
   McFigures f;
   Random rng(seed);
   const auto start = std::chrono::steady_clock::now();
@@ -60,7 +58,7 @@ McFigures RunMonteCarlo(const PaperSetup& setup, int trials, uint64_t seed) {
 
 TEST(ModelC, MaximumLikelihoodAttainsCramerRaoBound) {
   for (double theta_deg : {10.0, 90.0, 180.0}) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = theta_deg * M_PI / 180.0;
     setup.count = 100;  // the paper's 100 motions per trajectory
     const McFigures f = RunMonteCarlo(setup, 250, 601 + static_cast<int>(theta_deg));
@@ -78,13 +76,13 @@ TEST(ModelC, MaximumLikelihoodAttainsCramerRaoBound) {
 // Motions about random axes, as in the paper, but with rotation magnitudes drawn per motion.
 std::vector<MotionPair> SingleAxisMotions(const Rigid3& x, const Eigen::Vector3d& axis,
                                           Random& rng) {
-  PaperSetup setup;
+  PaperScenario setup;
   std::vector<MotionPair> motions;
-  const Matrix6d cov = testing::PaperCovariance(setup);
+  const Matrix6d cov = PaperCovariance(setup);
   for (int i = 0; i < 30; ++i) {
-    const Rigid3 m(ExpSO3(rng.Uniform(0.3, 2.0) * axis), 10.0 * testing::RandomUnitVector(rng));
-    motions.push_back({{testing::PerturbLeft(m, cov, rng), cov},
-                       {testing::PerturbLeft(x.Inverse() * m * x, cov, rng), cov},
+    const Rigid3 m(ExpSO3(rng.Uniform(0.3, 2.0) * axis), 10.0 * RandomUnitVector(rng));
+    motions.push_back({{PerturbLeft(m, cov, rng), cov},
+                       {PerturbLeft(x.Inverse() * m * x, cov, rng), cov},
                        0,
                        i + 1});
   }
@@ -100,7 +98,7 @@ bool Mentions(const ObservabilityDiagnosis& d, const std::string& text) {
 
 TEST(ModelC, PureTranslationIsUnobservable) {
   Random rng(610);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 0.0;
   setup.count = 30;
   const auto truth = MakePaperTruth(setup, rng);
@@ -131,7 +129,7 @@ TEST(ModelC, SingleAxisRotationIsUnobservableAlongTheAxis) {
 
 TEST(ModelC, SmallRotationsAreWeakButObservable) {
   Random rng(612);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 3.0 * M_PI / 180.0;
   setup.count = 50;
   const auto truth = MakePaperTruth(setup, rng);
@@ -145,7 +143,7 @@ TEST(ModelC, SmallRotationsAreWeakButObservable) {
 
 TEST(ModelC, TooFewMotionsAreUnobservable) {
   Random rng(613);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.count = 1;
   const auto truth = MakePaperTruth(setup, rng);
   EXPECT_EQ(EstimateModelC(MakeModelCMotions(truth, setup, nullptr)).status,
@@ -155,7 +153,7 @@ TEST(ModelC, TooFewMotionsAreUnobservable) {
 
 TEST(ModelC, InvalidCovarianceFails) {
   Random rng(614);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.count = 10;
   const auto truth = MakePaperTruth(setup, rng);
   auto motions = MakeModelCMotions(truth, setup, &rng);
@@ -173,7 +171,7 @@ TEST(ModelC, CovarianceEqualsInverseFisherInformation) {
   // ceres::Covariance (marginal over the nuisance motions) at the estimate vs the Schur
   // complement CRB at the truth: equal to first order in the noise.
   Random rng(615);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 1.0;
   setup.count = 50;
   const auto truth = MakePaperTruth(setup, rng);
@@ -190,7 +188,7 @@ TEST(ModelC, CovarianceEqualsInverseFisherInformation) {
 
 TEST(ModelC, OutlierIsRejected) {
   Random rng(616);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 1.0;
   setup.count = 40;
   const auto truth = MakePaperTruth(setup, rng);

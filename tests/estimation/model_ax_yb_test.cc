@@ -1,21 +1,20 @@
-// Model B (AX=YB) estimator tests on the paper's Section V setup (paper_setup.h). Monte Carlo
-// tests use fixed seeds and small trial counts and print their measured figures.
+// Model B (AX=YB) estimator tests on the paper's Section V setup
+// (rigcal/simulation/paper_scenario.h). Monte Carlo tests use fixed seeds and small trial counts
+// and print their measured figures.
 #include "rigcal/estimation/model_ax_yb.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "paper_setup.h"
+#include "monte_carlo_stats.h"
+#include "rigcal/simulation/paper_scenario.h"
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/geometry/rotation.h"
 
 namespace rigcal {
 namespace {
 
-using testing::MakeModelBPairs;
-using testing::MakePaperTruth;
-using testing::PaperSetup;
 
 bool Mentions(const ObservabilityDiagnosis& d, const std::string& text) {
   for (const auto& s : d.directions) {
@@ -27,7 +26,7 @@ bool Mentions(const ObservabilityDiagnosis& d, const std::string& text) {
 TEST(ModelB, NoiseFreeRecoversTruth) {
   Random rng(900);
   for (double theta_deg : {10.0, 60.0, 120.0, 180.0}) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = theta_deg * M_PI / 180.0;
     setup.count = 20;
     const auto truth = MakePaperTruth(setup, rng);
@@ -43,7 +42,7 @@ TEST(ModelB, NoiseFreeRecoversTruth) {
 TEST(ModelB, MaximumLikelihoodAttainsCramerRaoBound) {
   for (double theta_deg : {30.0, 90.0, 170.0}) {
     Random rng(901 + static_cast<int>(theta_deg));
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = theta_deg * M_PI / 180.0;
     setup.count = 100;
     testing::MonteCarloStats ml, closed;
@@ -69,7 +68,7 @@ TEST(ModelB, MaximumLikelihoodAttainsCramerRaoBound) {
 
 TEST(ModelB, CovarianceOfBothUnknownsMatchesBound) {
   Random rng(905);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.count = 50;
   const auto truth = MakePaperTruth(setup, rng);
   const auto pairs = MakeModelBPairs(truth, setup, &rng);
@@ -84,7 +83,7 @@ TEST(ModelB, CovarianceOfBothUnknownsMatchesBound) {
 
 TEST(ModelB, PureTranslationIsUnobservable) {
   Random rng(906);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 0.0;
   setup.count = 30;
   const auto truth = MakePaperTruth(setup, rng);
@@ -100,16 +99,16 @@ TEST(ModelB, PureTranslationIsUnobservable) {
 
 TEST(ModelB, SingleAxisRotationIsUnobservableAlongTheAxis) {
   Random rng(907);
-  PaperSetup setup;
-  const Matrix6d cov = testing::PaperCovariance(setup);
+  PaperScenario setup;
+  const Matrix6d cov = PaperCovariance(setup);
   const Rigid3 x(ExpSO3(Eigen::Vector3d(0.3, -0.2, 1.0)), Eigen::Vector3d(0.6, -0.8, 0.0));
   const Rigid3 y(ExpSO3(Eigen::Vector3d(-1.0, 0.5, 0.2)), Eigen::Vector3d(0.0, 0.6, 0.8));
   const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
   std::vector<PosePair> pairs;
   for (int i = 0; i < 30; ++i) {
-    const Rigid3 w_a(ExpSO3(rng.Uniform(-2.0, 2.0) * axis), 10.0 * testing::RandomUnitVector(rng));
-    pairs.push_back({{testing::PerturbLeft(w_a, cov, rng), cov},
-                     {testing::PerturbLeft(y.Inverse() * w_a * x, cov, rng), cov},
+    const Rigid3 w_a(ExpSO3(rng.Uniform(-2.0, 2.0) * axis), 10.0 * RandomUnitVector(rng));
+    pairs.push_back({{PerturbLeft(w_a, cov, rng), cov},
+                     {PerturbLeft(y.Inverse() * w_a * x, cov, rng), cov},
                      i});
   }
   const EstimationResult r = EstimateModelB(pairs);

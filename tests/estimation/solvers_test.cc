@@ -3,7 +3,8 @@
 // of Log's axis flips under noise and OpenCV 4.6's quaternion-based methods fail).
 #include <gtest/gtest.h>
 
-#include "paper_setup.h"
+#include "monte_carlo_stats.h"
+#include "rigcal/simulation/paper_scenario.h"
 #include "rigcal/estimation/solvers/solve_ax_b.h"
 #include "rigcal/estimation/solvers/solve_ax_xb_park_martin.h"
 #include "rigcal/estimation/solvers/solve_ax_yb_shah.h"
@@ -11,7 +12,6 @@
 namespace rigcal {
 namespace {
 
-using testing::PaperSetup;
 
 struct Split {
   std::vector<Rigid3> a, b;
@@ -32,11 +32,11 @@ const double kThetasDeg[] = {1.0, 10.0, 45.0, 90.0, 135.0, 170.0, 179.9, 180.0};
 TEST(SolveAxB, ExactOnNoiseFreeData) {
   Random rng(800);
   for (double deg : kThetasDeg) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = deg * M_PI / 180.0;
     setup.count = 10;
-    const auto truth = testing::MakePaperTruth(setup, rng);
-    const Split s = SplitPoses(testing::MakeModelAPairs(truth, setup, nullptr));
+    const auto truth = MakePaperTruth(setup, rng);
+    const Split s = SplitPoses(MakeModelAPairs(truth, setup, nullptr));
     std::vector<Rigid3> x;
     ASSERT_EQ(SolveAxB(s.a, s.b, &x), 1);
     EXPECT_LT(RotationDistance(x[0], truth.T_a_b), 1e-12) << deg;
@@ -49,11 +49,11 @@ TEST(SolveAxB, ExactOnNoiseFreeData) {
 TEST(SolveAxYbShah, ExactOnNoiseFreeData) {
   Random rng(801);
   for (double deg : kThetasDeg) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = deg * M_PI / 180.0;
     setup.count = 10;
-    const auto truth = testing::MakePaperTruth(setup, rng);
-    const Split s = SplitPoses(testing::MakeModelBPairs(truth, setup, nullptr));
+    const auto truth = MakePaperTruth(setup, rng);
+    const Split s = SplitPoses(MakeModelBPairs(truth, setup, nullptr));
     std::vector<Rigid3> x, y;
     ASSERT_EQ(SolveAxYbShah(s.a, s.b, &x, &y), 1);
     EXPECT_LT(RotationDistance(x[0], truth.T_a_b), 1e-10) << deg;
@@ -66,11 +66,11 @@ TEST(SolveAxYbShah, ExactOnNoiseFreeData) {
 TEST(SolveAxXbParkMartin, ExactOnNoiseFreeDataUpTo180Degrees) {
   Random rng(802);
   for (double deg : kThetasDeg) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = deg * M_PI / 180.0;
     setup.count = 10;
-    const auto truth = testing::MakePaperTruth(setup, rng);
-    const Split s = SplitPoses(testing::MakeModelCMotions(truth, setup, nullptr));
+    const auto truth = MakePaperTruth(setup, rng);
+    const Split s = SplitPoses(MakeModelCMotions(truth, setup, nullptr));
     std::vector<Rigid3> x;
     ASSERT_EQ(SolveAxXbParkMartin(s.a, s.b, &x), 1);
     EXPECT_LT(RotationDistance(x[0], truth.T_a_b), 1e-10) << deg;
@@ -83,12 +83,12 @@ TEST(SolveAxXbParkMartin, HandlesAxisSignFlipsNearPiUnderNoise) {
   // axis signs; without the disambiguation the Procrustes rotation is garbage.
   Random rng(803);
   for (double deg : {175.0, 179.0, 180.0}) {
-    PaperSetup setup;
+    PaperScenario setup;
     setup.theta = deg * M_PI / 180.0;
     setup.count = 50;
     for (int trial = 0; trial < 10; ++trial) {
-      const auto truth = testing::MakePaperTruth(setup, rng);
-      const Split s = SplitPoses(testing::MakeModelCMotions(truth, setup, &rng));
+      const auto truth = MakePaperTruth(setup, rng);
+      const Split s = SplitPoses(MakeModelCMotions(truth, setup, &rng));
       std::vector<Rigid3> x;
       ASSERT_EQ(SolveAxXbParkMartin(s.a, s.b, &x), 1);
       EXPECT_LT(RotationDistance(x[0], truth.T_a_b), 2e-3) << deg;
@@ -99,12 +99,12 @@ TEST(SolveAxXbParkMartin, HandlesAxisSignFlipsNearPiUnderNoise) {
 
 TEST(SolveAxYbShah, CloseToTruthUnderNoise) {
   Random rng(804);
-  PaperSetup setup;
+  PaperScenario setup;
   setup.theta = 1.0;
   setup.count = 50;
   for (int trial = 0; trial < 10; ++trial) {
-    const auto truth = testing::MakePaperTruth(setup, rng);
-    const Split s = SplitPoses(testing::MakeModelBPairs(truth, setup, &rng));
+    const auto truth = MakePaperTruth(setup, rng);
+    const Split s = SplitPoses(MakeModelBPairs(truth, setup, &rng));
     std::vector<Rigid3> x, y;
     ASSERT_EQ(SolveAxYbShah(s.a, s.b, &x, &y), 1);
     EXPECT_LT(RotationDistance(x[0], truth.T_a_b), 2e-3);

@@ -14,3 +14,5 @@ rigcal_add_test(pose intrinsics_calibration_test SRCS intrinsics_calibration_tes
 rigcal_add_test(pose board_odometry_test SRCS board_odometry_test.cc DEPS rigcal_pose_testing)
 rigcal_add_test(pose test_images_test SRCS test_images_test.cc
   DEPS rigcal_pose_testing rigcal_render rigcal_io)
+rigcal_add_test(pose intrinsics_propagation_test SRCS intrinsics_propagation_test.cc
+  DEPS rigcal_pose_testing)

@@ -1,11 +1,8 @@
 # Benchmark programs (not tests).
 # bench_estimators: rigcal's Model A/B/C estimators against OpenCV's hand-eye solvers on the
-# paper's Section V setup. Reuses the tests' data protocol (tests/estimation/paper_setup.cc).
-add_executable(bench_estimators
-  bench_estimators.cc
-  ${PROJECT_SOURCE_DIR}/tests/estimation/paper_setup.cc)
-target_include_directories(bench_estimators PRIVATE ${PROJECT_SOURCE_DIR}/tests/estimation)
-target_link_libraries(bench_estimators PRIVATE rigcal_estimation ${OpenCV_LIBS})
+# paper's Section V setup, with the simulation module's scenario (rigcal/simulation/paper_scenario.h).
+add_executable(bench_estimators bench_estimators.cc)
+target_link_libraries(bench_estimators PRIVATE rigcal_estimation rigcal_simulation ${OpenCV_LIBS})
 rigcal_set_warnings(bench_estimators)
 set_target_properties(bench_estimators PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
@@ -19,3 +16,26 @@ target_link_libraries(bench_detection PRIVATE rigcal_detection apriltag::aprilta
 target_compile_definitions(bench_detection PRIVATE RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}")
 rigcal_set_warnings(bench_detection)
 set_target_properties(bench_detection PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench_simulate: `rigcal simulate`'s default sweep (19 theta x 1000 trials x 3 models) and the
+# same trials through OpenCV's hand-eye solvers (rigcal_simulation_opencv).
+add_executable(bench_simulate bench_simulate.cc)
+target_link_libraries(bench_simulate PRIVATE rigcal_simulation rigcal_simulation_opencv)
+rigcal_set_warnings(bench_simulate)
+set_target_properties(bench_simulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench_rig: rigcal's rig bundle adjustment (pixel-level Model A) against cv::stereoCalibrate on
+# the same detections (synthetic, sourishg webcam stereo, EuRoC AprilGrid CSV). Reuses the
+# tests' helpers (tests/rig, tests/pose).
+add_executable(bench_rig
+  bench_rig.cc
+  ${PROJECT_SOURCE_DIR}/tests/rig/opencv_stereo.cc
+  ${PROJECT_SOURCE_DIR}/tests/rig/rig_test_util.cc
+  ${PROJECT_SOURCE_DIR}/tests/pose/pose_test_util.cc)
+target_include_directories(bench_rig PRIVATE ${PROJECT_SOURCE_DIR}/tests/rig
+                           ${PROJECT_SOURCE_DIR}/tests/pose)
+target_link_libraries(bench_rig PRIVATE rigcal_rig rigcal_detection rigcal_io ${OpenCV_LIBS})
+target_compile_definitions(bench_rig PRIVATE RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}"
+                           RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}")
+rigcal_set_warnings(bench_rig)
+set_target_properties(bench_rig PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

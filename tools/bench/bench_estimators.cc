@@ -14,7 +14,7 @@
 //     the per-component median of the per-frame rvec/tvec, which is cv::stereoCalibrate's
 //     initialisation (stereoCalibrate itself needs pixels; pixel-level BA is future work).
 //
-// Data: tests/estimation/paper_setup.h (|t_a| = 10 m, |xi| = |eta| = 1 m, sigma_t = 0.01 m,
+// Data: include/rigcal/simulation/paper_scenario.h (|t_a| = 10 m, |xi| = |eta| = 1 m, sigma_t = 0.01 m,
 // sigma_theta = 0.001 rad per axis, left-perturbation noise, random rotation axes by default).
 // Metrics per method and theta: RMSE of |xi| (paper's metric), RMSE of the rotation error
 // angle and of the translation error vector of T_a_b, mean solve time per problem, and the
@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "paper_setup.h"
+#include "rigcal/simulation/paper_scenario.h"
 #include "rigcal/estimation/model_ax_b.h"
 #include "rigcal/estimation/model_ax_xb.h"
 #include "rigcal/estimation/model_ax_yb.h"
@@ -215,9 +215,9 @@ const std::vector<std::pair<std::string, cv::HandEyeCalibrationMethod>> kHandEye
     {"cv:Andreff", cv::CALIB_HAND_EYE_ANDREFF},
     {"cv:Daniilid", cv::CALIB_HAND_EYE_DANIILIDIS}};
 
-void RunModelC(const testing::PaperSetup& setup, const testing::PaperTruth& truth, Random& rng,
+void RunModelC(const PaperScenario& setup, const PaperTruth& truth, Random& rng,
                std::map<std::string, Stats>* row, double* crb_xi) {
-  const auto motions = testing::MakeModelCMotions(truth, setup, &rng);
+  const auto motions = MakeModelCMotions(truth, setup, &rng);
   auto t0 = Clock::now();
   const EstimationResult r = EstimateModelC(motions);
   const double secs = Since(t0);
@@ -250,9 +250,9 @@ void RunModelC(const testing::PaperSetup& setup, const testing::PaperTruth& trut
   }
 }
 
-void RunModelB(const testing::PaperSetup& setup, const testing::PaperTruth& truth, Random& rng,
+void RunModelB(const PaperScenario& setup, const PaperTruth& truth, Random& rng,
                std::map<std::string, Stats>* row, double* crb_xi) {
-  const auto pairs = testing::MakeModelBPairs(truth, setup, &rng);
+  const auto pairs = MakeModelBPairs(truth, setup, &rng);
   auto t0 = Clock::now();
   const EstimationResult r = EstimateModelB(pairs);
   const double secs = Since(t0);
@@ -289,9 +289,9 @@ void RunModelB(const testing::PaperSetup& setup, const testing::PaperTruth& trut
   }
 }
 
-void RunModelA(const testing::PaperSetup& setup, const testing::PaperTruth& truth, Random& rng,
+void RunModelA(const PaperScenario& setup, const PaperTruth& truth, Random& rng,
                std::map<std::string, Stats>* row, double* crb_xi) {
-  const auto pairs = testing::MakeModelAPairs(truth, setup, &rng);
+  const auto pairs = MakeModelAPairs(truth, setup, &rng);
   auto t0 = Clock::now();
   const EstimationResult r = EstimateModelA(pairs);
   const double secs = Since(t0);
@@ -355,14 +355,14 @@ int main(int argc, char** argv) {
   const bool do_b = args.models.find('B') != std::string::npos;
   const bool do_c = args.models.find('C') != std::string::npos;
   for (double theta_deg : args.thetas_deg) {
-    testing::PaperSetup setup;
+    PaperScenario setup;
     setup.theta = theta_deg / kRadToDeg;
     setup.count = args.poses;
-    setup.perpendicular_axes = args.perpendicular;
+    setup.axes = args.perpendicular ? RotationAxes::kPerpendicular : RotationAxes::kRandom;
     Random rng(args.seed + static_cast<uint64_t>(theta_deg * 1000));
     double crb_a = 0, crb_b = 0, crb_c = 0;
     for (int trial = 0; trial < args.trials; ++trial) {
-      const auto truth = testing::MakePaperTruth(setup, rng);
+      const auto truth = MakePaperTruth(setup, rng);
       if (do_a) RunModelA(setup, truth, rng, &ta.rows[theta_deg], &crb_a);
       if (do_b) RunModelB(setup, truth, rng, &tb.rows[theta_deg], &crb_b);
       if (do_c) RunModelC(setup, truth, rng, &tc.rows[theta_deg], &crb_c);

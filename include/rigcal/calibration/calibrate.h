@@ -41,6 +41,9 @@ struct CalibrateOptions {
   BoardPoseOptions pose_options;
   BoardOdometryOptions odometry_options;
   EstimatorOptions estimator_options;
+  // Refine Models A and B by a pixel-level joint bundle adjustment of both
+  // cameras (intrinsics refined when calibrated). Off: pose-level only.
+  bool pixel_level = true;
   // Table I and the estimator's sigma of |xi| "disagree" beyond this ratio.
   double prediction_disagreement_factor = 2.0;
   // A model whose chi2 per degree of freedom exceeds this has its sigmas

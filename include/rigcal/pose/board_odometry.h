@@ -13,8 +13,13 @@
 // MotionJointCovariance carries to EstimateModelC. It is positive definite
 // only if the frame pairs form no cycle: both selections below give a forest.
 //
-// Caveat: poses computed with intrinsics calibrated from the same frames are
-// also correlated through the intrinsics; that correlation is not modelled.
+// Intrinsics: poses computed with calibrated intrinsics are correlated through
+// the intrinsics' error (board_pose.h). Given the camera's intrinsics
+// covariance Sigma_K, S is the joint pose covariance
+//   S_ij = delta_ij S_i + J_K,i Sigma_K J_K,j^T   (JointCovarianceWithIntrinsics)
+// and the motions' joint covariance D S D^T. An empty Sigma_K means exact
+// intrinsics (block-diagonal S). The two cameras of a pair stay independent of
+// each other (their intrinsics are calibrated from their own images).
 #pragma once
 
 #include <string>
@@ -67,19 +72,39 @@ std::vector<std::pair<int, int>> SelectMotionPairs(const std::vector<Rigid3>& po
                                                    const BoardOdometryOptions& options);
 
 // Motions of the frame pairs `pairs` (indices into `poses`, each
-// P(f) = T_board_cam with covariance) with their joint covariance.
+// P(f) = T_board_cam with covariance) with their joint covariance D S D^T.
+// `joint_pose_cov`: the 6N x 6N joint covariance S of the stacked pose
+// perturbations (left, board frame, in the order of `poses`), e.g.
+// JointCovarianceWithIntrinsics(..., PoseDirection::kBoardFromCam); empty =
+// block-diagonal of the poses' cov. Each motion's cov is its diagonal block of
+// D S D^T (poses[i].cov is not used when joint_pose_cov is given).
 CameraMotions MotionsFromBoardPoses(const std::vector<PoseWithCovariance>& poses,
-                                    const std::vector<std::pair<int, int>>& pairs);
+                                    const std::vector<std::pair<int, int>>& pairs,
+                                    const Eigen::MatrixXd& joint_pose_cov = Eigen::MatrixXd());
 
 // One camera's board odometry on `board_id`: its usable poses in frame order
-// (NaturalLess), pairs chosen by `options`.
+// (NaturalLess), pairs chosen by `options`. `intrinsics_cov`: covariance of the
+// params of the camera the poses were computed with (N x N, storage order,
+// IntrinsicsCalibrationResult::covariance), or empty for exact intrinsics.
+// The joint covariance is checked positive definite (CheckError otherwise).
 CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
-                                   const BoardOdometryOptions& options = BoardOdometryOptions());
+                                   const BoardOdometryOptions& options = BoardOdometryOptions(),
+                                   const Eigen::MatrixXd& intrinsics_cov = Eigen::MatrixXd());
 
 // Model C input for a camera pair: the frames where camera a has a usable
 // pose of board_a AND camera b one of board_b (the boards may differ), pairs
 // chosen once for both cameras, motions and joint covariances filled.
 // MotionPair::from / to are indices into `frame_ids`.
+//
+// `intrinsics_cov_a` / `intrinsics_cov_b`: the covariance of camera a's / b's
+// params (N x N, storage order; IntrinsicsCalibrationResult::covariance of the
+// camera the poses were computed with), or empty when that camera's
+// intrinsics are taken as exact (given intrinsics; the previous behaviour).
+// With them, joint.a / joint.b include the correlation of all the camera's
+// motions through its intrinsics (see the file comment) and each MotionPair's
+// a.cov / b.cov is the matching 6x6 diagonal block (so the marginals include
+// the intrinsics' error too). joint.a and joint.b are checked positive
+// definite (CheckError otherwise); the cameras are independent of each other.
 struct ModelCInput {
   std::vector<MotionPair> motions;
   MotionJointCovariance joint;
@@ -87,6 +112,8 @@ struct ModelCInput {
 };
 ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
                             int board_b,
-                            const BoardOdometryOptions& options = BoardOdometryOptions());
+                            const BoardOdometryOptions& options = BoardOdometryOptions(),
+                            const Eigen::MatrixXd& intrinsics_cov_a = Eigen::MatrixXd(),
+                            const Eigen::MatrixXd& intrinsics_cov_b = Eigen::MatrixXd());
 
 }  // namespace rigcal

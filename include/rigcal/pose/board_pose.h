@@ -15,6 +15,20 @@
 // p_i = T^_cam_board * point_in_board, W_i = I / sigma_i^2 with the pixel noise sigma_i
 // of PixelNoiseModel.
 //
+// Intrinsics: `cov` treats the camera parameters as exact. When they were
+// calibrated (with their covariance Sigma_K), their error moves every pose of
+// the camera and correlates the poses of different frames. To first order
+// (implicit function theorem on the pose's normal equations at the optimum,
+// J_p^T W r = 0):
+//   delta = J_K dK,  J_K = -(J_p^T W J_p)^-1 J_p^T W J_k   (6 x N, N camera params),
+// J_k = d r / d params. BoardPose::d_pose_d_intrinsics holds J_K; the poses of
+// one camera then have the joint covariance
+//   C_ij = delta_ij cov_i + J_K,i Sigma_K J_K,j^T
+// (JointCovarianceWithIntrinsics). When Sigma_K comes from a bundle
+// adjustment over the same frames (intrinsics_calibration.h), this is exactly
+// the adjustment's first-order joint covariance of the poses (the Schur
+// complement of its information matrix).
+//
 // Algorithm: undistort the corners to the normalised plane, planar PnP
 // (OpenCV IPPE, the better of its two solutions), then Ceres Levenberg-Marquardt
 // on the pixel residuals through the camera model (BoardReprojectionError).
@@ -98,6 +112,11 @@ struct BoardPose {
   // sqrt(sum_i |r_i|^2 / N), pixels: the RMS of the corners' reprojection
   // error vectors (the definition of cv::calibrateCamera's return value).
   double rms_px = 0.0;
+  // J_K = d delta / d params (6 x N, N = camera.params.size(), params in their
+  // storage order; rows [omega; v] of the left perturbation of T_cam_board): how
+  // the pose moves when it is re-estimated with intrinsics params + dK (see the
+  // file comment). Empty when there is no pose.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> d_pose_d_intrinsics;
   // The pixel sigma that scaled `cov` (for kDetectorSigma: the RMS of the corners' sigma_px).
   double sigma_px = 0.0;
   // Singular-value ratio of the depth-scaled Jacobian (see max_condition_number).
@@ -115,6 +134,9 @@ struct BoardPose {
   // paper's P_wa, w = board), cov = Ad(T_board_cam) cov Ad(T_board_cam)^T, the
   // left-perturbation covariance in the board frame.
   PoseWithCovariance BoardFromCam() const;
+  // J_K of T_board_cam, the left perturbation in the board frame:
+  // -Ad(T_board_cam) d_pose_d_intrinsics (6 x N; empty when there is no pose).
+  Eigen::Matrix<double, 6, Eigen::Dynamic> BoardFromCamIntrinsicsJacobian() const;
 };
 
 // Estimates T_cam_board from one board observation with the known `camera`.
@@ -149,9 +171,40 @@ struct CameraBoardPoses {
 CameraBoardPoses EstimateBoardPoses(const Camera& camera, const CameraObservations& observations,
                                     const BoardPoseOptions& options = BoardPoseOptions());
 
+// Marginal covariance of T_cam_board including the intrinsics' uncertainty:
+// cov + J_K Sigma_K J_K^T (left perturbation, [omega; v]). `intrinsics_cov` is
+// the N x N covariance of the camera params the pose was computed with (storage
+// order, e.g. IntrinsicsCalibrationResult::covariance); empty = exact
+// intrinsics (returns cov). Throws CheckError when the pose has no
+// d_pose_d_intrinsics or the sizes disagree.
+Matrix6d CovarianceWithIntrinsics(const BoardPose& pose, const Eigen::MatrixXd& intrinsics_cov);
+
+// Which transform a joint covariance is over.
+enum class PoseDirection {
+  kCamFromBoard,  // T_cam_board, perturbation in the camera frame (BoardPose::cov)
+  kBoardFromCam,  // T_board_cam, perturbation in the board frame (BoardPose::BoardFromCam)
+};
+
+// Joint 6P x 6P covariance of P poses of ONE camera (all computed with the same
+// intrinsics) over the stacked left perturbations [delta_0; delta_1; ...]:
+//   C_ij = delta_ij cov_i + J_K,i Sigma_K J_K,j^T
+// (transported to T_board_cam for kBoardFromCam: blocks A_i C_ij A_j^T,
+// A_i = -Ad(T_board_cam,i)). Empty `intrinsics_cov`: block-diagonal (poses of
+// different frames independent, exact intrinsics). `intrinsics_cov` must be
+// symmetric positive semi-definite; it is symmetrised and its negative
+// eigenvalues (round-off) clipped to 0, so the result is positive definite
+// whenever every cov_i is. Throws CheckError for a pose without a pose or
+// mismatched sizes.
+Eigen::MatrixXd JointCovarianceWithIntrinsics(const std::vector<const BoardPose*>& poses,
+                                              const Eigen::MatrixXd& intrinsics_cov,
+                                              PoseDirection direction = PoseDirection::kCamFromBoard);
+
 // Normalised estimation error squared of `estimate` against the true
 // T_cam_board: e^T cov^-1 e with e = LogSE3(T_est * T_true^-1) (the left
 // perturbation). Its mean over many poses is 6 when the covariances are right.
 double BoardPoseNees(const BoardPose& estimate, const Rigid3& T_cam_board_true);
+// As BoardPoseNees with the covariance CovarianceWithIntrinsics(estimate, intrinsics_cov).
+double BoardPoseNees(const BoardPose& estimate, const Rigid3& T_cam_board_true,
+                     const Eigen::MatrixXd& intrinsics_cov);
 
 }  // namespace rigcal

@@ -39,6 +39,14 @@ struct ModelReport {
   // Rotation magnitudes of the data (rad): C the motions of camera a, B the rotations of
   // camera a's board poses relative to their mean; empty for A.
   std::vector<double> theta;
+  // Models A and B are refined at pixel level (a joint bundle adjustment of both cameras'
+  // corners, intrinsics refined when they were calibrated): the two cameras as adjusted
+  // and their reprojection RMS. Empty when the estimate is pose-level only.
+  std::vector<Camera> adjusted_cameras;
+  std::vector<double> adjusted_rms_px;
+  std::vector<Eigen::MatrixXd> adjusted_intrinsics_cov;
+  // How the estimate was made, e.g. "pixel-level bundle adjustment".
+  std::string method;
 };
 
 struct CameraReport {

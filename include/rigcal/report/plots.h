@@ -3,6 +3,7 @@
 // file's bytes; it throws CheckError when PLplot cannot produce them.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,5 +38,34 @@ std::string GroupedBarsPng(const std::vector<std::string>& labels,
                            const std::vector<std::string>& series_names,
                            const std::vector<std::vector<double>>& values,  // [series][label]
                            const PlotStyle& style);
+
+// One curve of a line plot. Points with a non-finite y (or y <= 0 on a log axis) break the line.
+struct LineSeries {
+  std::string name;  // legend text
+  std::vector<double> x;
+  std::vector<double> y;
+  int colour = 0;       // palette index 0..5: blue, orange, green, red, purple, grey
+  int line_style = 1;   // PLplot line style: 1 solid, 2 short dashes, 3 long dashes, ...
+  bool markers = true;  // a symbol at each point
+};
+
+// One panel of a line plot.
+struct LinePanel {
+  std::vector<LineSeries> series;
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  bool log_y = false;
+  // Axis ranges; NaN: from the data (the y range over the points inside the x range).
+  double x_min = std::numeric_limits<double>::quiet_NaN();
+  double x_max = std::numeric_limits<double>::quiet_NaN();
+  double y_min = std::numeric_limits<double>::quiet_NaN();
+  double y_max = std::numeric_limits<double>::quiet_NaN();
+  bool legend = true;  // series names in the panel's top-right corner
+};
+
+// Line plot: the panels side by side in one PNG of style.width_px x style.height_px (e.g. a
+// full range and a close-up, as the paper's Fig. 4); style.title is the page title.
+std::string LinePlotPng(const std::vector<LinePanel>& panels, const PlotStyle& style);
 
 }  // namespace rigcal

@@ -18,8 +18,11 @@
 //              S_psi = S_th / 4 (the paper's own assumption in Eq. 47; it gives no other).
 // The noise variances come from each measurement's covariance: S_|t| is the
 // variance of |t| (u^T Cov(t) u with u = t / |t|) and S_th the variance of
-// the rotation about the rotation's own axis. The per-measurement variances
-// are combined as independent estimates of one quantity: 1/S = sum_i 1/S_i.
+// the rotation about the rotation's own axis. The N finite per-measurement
+// variances are combined as the variance of the mean of N equally good
+// measurements, S = mean_i(S_i) / N: the reading that reproduces the scale of
+// the paper's Fig. 4 (summing information, 1/S = sum 1/S_i, would let the
+// poses where a formula vanishes dominate).
 //
 // The formulas omit correlations and, for A, the direction noise of the
 // translations (FINDINGS.md: with isotropic noise Eq. 21 is sqrt(3) too
