@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev     # JSON output
   libgtest-dev libgmock-dev  # GoogleTest / GoogleMock
   libplplot-dev plplot-driver-cairo  # report plots (cairo PNG device, headless)
+  chromium                # the report test opens report.html headless
 )
 
 sudo_cmd=()

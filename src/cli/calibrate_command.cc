@@ -199,6 +199,9 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   std::cout << ConsoleSummary(report);
   std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
               out_dir.c_str());
+  std::printf("time: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s, report %.2f s\n",
+              report.times.detection_s, report.times.intrinsics_s, report.times.extrinsics_s,
+              std::chrono::duration<double>(Clock::now() - t_report).count());
   return static_cast<int>(ExitCode::kOk);
 }
 

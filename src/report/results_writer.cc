@@ -74,6 +74,7 @@ Json ModelJson(const ModelReport& m) {
   if (!m.reason.empty()) j["reason"] = m.reason;
   j["num_measurements"] = m.num_measurements;
   if (m.status == ModelStatus::kNotApplicable) return j;
+  j["method"] = m.method;
   const EstimationResult& e = m.estimate;
   const bool ok = m.status == ModelStatus::kOk;
   const Rigid3 T = ToCnCnm1(e);
