@@ -25,6 +25,18 @@ std::map<int, std::set<std::string>> UsableFramesByBoard(const CameraBoardPoses&
   return frames;
 }
 
+struct BoardPair {
+  int board_a = -1, board_b = -1;
+  int num_frames = 0;  // frames in which a sees board_a and b sees board_b
+};
+
+int CountCommon(const std::set<std::string>& x, const std::set<std::string>& y);
+
+// The boards (camera a's, camera b's) with the most frames seen by both;
+// with `different_boards` only pairs of two different boards (Model B).
+BoardPair BestBoardPair(const CameraBoardPoses& a, const CameraBoardPoses& b,
+                        bool different_boards);
+
 int CountCommon(const std::set<std::string>& x, const std::set<std::string>& y) {
   int n = 0;
   for (const auto& f : x) n += y.count(f) > 0;
@@ -50,6 +62,20 @@ std::string ReasonOf(const EstimationResult& e) {
   if (r.empty()) r = e.message;
   if (!e.observability.advice.empty()) r += ". " + e.observability.advice;
   return r;
+}
+
+BoardPair BestBoardPair(const CameraBoardPoses& a, const CameraBoardPoses& b,
+                        bool different_boards) {
+  const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
+  BoardPair best;
+  for (const auto& [p, frames_p] : fa) {
+    for (const auto& [q, frames_q] : fb) {
+      if (different_boards && p == q) continue;
+      const int n = CountCommon(frames_p, frames_q);
+      if (n > best.num_frames) best = {p, q, n};
+    }
+  }
+  return best;
 }
 
 // Minimum number of measurements each model needs before it is attempted.
@@ -154,16 +180,9 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
   ModelReport m;
   m.model = 'B';
   m.method = "pose-level maximum likelihood";
-  const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   // The pair of different boards (a sees p, b sees q) with the most common frames.
-  int best_p = -1, best_q = -1, best_n = 0;
-  for (const auto& [p, frames_p] : fa) {
-    for (const auto& [q, frames_q] : fb) {
-      if (p == q) continue;
-      const int n = CountCommon(frames_p, frames_q);
-      if (n > best_n) best_p = p, best_q = q, best_n = n;
-    }
-  }
+  const BoardPair boards = BestBoardPair(a, b, /*different_boards=*/true);
+  const int best_p = boards.board_a, best_q = boards.board_b, best_n = boards.num_frames;
   if (best_n < kMinPosePairsB) {
     m.status = ModelStatus::kNotApplicable;
     m.reason = best_n == 0 ? "the cameras never see two different boards in the same frame"
@@ -192,15 +211,9 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
   ModelReport m;
   m.model = 'C';
   m.method = "maximum likelihood on board odometry";
-  const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   // The boards (any, equal or not) with the most frames seen by both cameras.
-  int best_p = -1, best_q = -1, best_n = 0;
-  for (const auto& [p, frames_p] : fa) {
-    for (const auto& [q, frames_q] : fb) {
-      const int n = CountCommon(frames_p, frames_q);
-      if (n > best_n) best_p = p, best_q = q, best_n = n;
-    }
-  }
+  const BoardPair boards = BestBoardPair(a, b, /*different_boards=*/false);
+  const int best_p = boards.board_a, best_q = boards.board_b, best_n = boards.num_frames;
   if (best_n < kMinMotions + 1) {
     m.status = ModelStatus::kNotApplicable;
     m.reason = "fewer than 3 frames with board poses in both cameras: no relative motions";
