@@ -160,12 +160,14 @@ TEST(RealDataTest, EurocAgreesWithKalibr) {
               pair.xi_norm, pair.sigma_xi_norm, pair.T_a_b.translation.x(),
               pair.T_a_b.translation.y(), pair.T_a_b.translation.z(), rot_diff, r.rms_px);
   // Measured: |t| 0.10848 m (1.6 mm short of Kalibr's), rotation 0.172 deg off, sigma of |t|
-  // 0.15 mm. The data, not the estimator, sets this: pose-level Model A on the same
-  // detections and intrinsics gives 0.10813 m and 0.189 deg; shifting every corner by
-  // +-0.5 px or dropping cam1's nine first frames (PnP RMS 0.9-2.3 px with the reference
-  // intrinsics) moves the result by < 0.4 mm; with the intrinsics free it is 0.11115 m,
-  // 0.120 deg. The 30 frames with Kalibr's intrinsics are not consistent with Kalibr's
-  // extrinsics to 1 mm / 0.1 deg (issue's target); these bounds guard the measured values.
+  // 0.15 mm. The data, not the estimator, sets this: pose-level Model A gives 0.10813 m and
+  // 0.189 deg; shifting every corner by +-0.5 px moves the result by 0.3 mm; frames 0-8 fit
+  // at 0.6-2.4 px in both cameras; on the 21 clean frames Kalibr's extrinsics held fixed fit
+  // as well as re-estimated ones (RMS 0.233/0.272 vs 0.230/0.269 px), re-estimates range
+  // 0.1067-0.1167 m with the frames and robust loss chosen, and the leave-one-frame-out
+  // spread (0.49 mm) is 3x the reported sigma (frames of consecutive video are correlated).
+  // The 1 mm / 0.1 deg cannot be checked with these 30 frames; these bounds guard
+  // the measured values.
   EXPECT_NEAR(pair.xi_norm, 0.11008, 2e-3);
   EXPECT_LT(rot_diff, 0.2);
 }
