@@ -28,7 +28,15 @@ class Tag36h11Codes {
 
   // Id of the code nearest `word` in Hamming distance (ties: lowest id).
   void Nearest(uint64_t word, int* id, int* hamming) const;
-  static int Hamming(uint64_t a, uint64_t b) { return __builtin_popcountll(a ^ b); }
+  static int Hamming(uint64_t a, uint64_t b) {
+    // Bit count by SWAR (inlined; __builtin_popcountll is a libgcc call
+    // without -mpopcnt, and Nearest() runs it for every code).
+    uint64_t x = a ^ b;
+    x = x - ((x >> 1) & 0x5555555555555555ULL);
+    x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+    x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+    return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
+  }
 
  private:
   Tag36h11Codes();

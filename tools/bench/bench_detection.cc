@@ -7,7 +7,20 @@
 // the real EuRoC AprilGrid images. Single thread, one detector object per
 // method, timing excludes rendering and image reading.
 //
-//   build/bench_detection [--views N] [--euroc DIR]
+//   build/bench_detection [--views N] [--euroc DIR] [--repeats R] [--only TEXT] [--size W]
+//
+// --repeats R: time each method R times over the set, report the fastest run
+// (the machine is shared and noisy). --only TEXT: run only the methods whose
+// name contains TEXT. --size W: only the resolution of width W. Under
+// `valgrind --tool=callgrind --collect-atstart=no` only the detector calls
+// are counted (the renders and the scoring are not), so with --only the
+// instruction count per image is the total Ir divided by the images run.
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define RIGCAL_BENCH_CALLGRIND 1
+#endif
+#endif
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
@@ -49,11 +62,20 @@ struct Stats {
   int images = 0;
 };
 
-Stats Run(const DetectFn& fn, const std::vector<Image>& images) {
+int g_repeats = 1;
+std::string g_only;
+
+Stats RunOnce(const DetectFn& fn, const std::vector<Image>& images) {
   Stats s;
   for (const Image& im : images) {
     const auto t0 = std::chrono::steady_clock::now();
+#ifdef RIGCAL_BENCH_CALLGRIND
+    CALLGRIND_TOGGLE_COLLECT;
+#endif
     const Corners got = fn(im.gray);
+#ifdef RIGCAL_BENCH_CALLGRIND
+    CALLGRIND_TOGGLE_COLLECT;
+#endif
     s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++s.images;
     for (const auto& [id, p] : im.expected) {
@@ -73,6 +95,18 @@ Stats Run(const DetectFn& fn, const std::vector<Image>& images) {
   }
   return s;
 }
+
+// Fastest of g_repeats runs (the scores are the same in every run).
+Stats Run(const DetectFn& fn, const std::vector<Image>& images) {
+  Stats best = RunOnce(fn, images);
+  for (int r = 1; r < g_repeats; ++r) {
+    const Stats s = RunOnce(fn, images);
+    if (s.seconds < best.seconds) best = s;
+  }
+  return best;
+}
+
+bool Selected(const char* name) { return g_only.empty() || std::strstr(name, g_only.c_str()) != nullptr; }
 
 void Print(const char* name, const Stats& s) {
   std::printf("  %-44s %7.1f%% %6ld %8.4f %9.1f %8.2f\n", name, 100.0 * s.found / std::max(1L, s.expected),
@@ -205,10 +239,14 @@ Corners OrderLike(const std::vector<cv::Point2f>& pts, int cols, int rows, const
 
 int main(int argc, char** argv) {
   int views = 30;
+  int only_width = 0;
   std::string euroc = std::string(RIGCAL_SHARED_DATA_DIR) + "/euroc_cam_april/images";
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--euroc")) euroc = argv[i + 1];
+    if (!std::strcmp(argv[i], "--repeats")) g_repeats = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--only")) g_only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--size")) only_width = std::atoi(argv[i + 1]);
   }
   rigcal::AprilGridParams ap;
   const rigcal::TargetSet grid({rigcal::MakeAprilGrid(ap)});
@@ -225,27 +263,32 @@ int main(int argc, char** argv) {
   params->markerBorderBits = 2;
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
 
-  std::printf("rigcal detection benchmark: %d rendered views per set (noise 2, blur 0.6), 1 thread\n", views);
+  std::printf("rigcal detection benchmark: %d rendered views per set (noise 2, blur 0.6), 1 thread, "
+              "fastest of %d runs\n", views, g_repeats);
   std::printf("  %-44s %8s %6s %8s %9s %8s\n", "method", "recall", "wrong", "RMS px", "images/s", "ms/img");
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{752, 480}, {1280, 1024}}) {
+    if (only_width > 0 && w != only_width) continue;
     const auto images = Render(grid.board(0), w, h, views, 1000 + w);
     std::printf("Kalibr AprilGrid 6x6, %dx%d (recall over corners of fully visible tags)\n", w, h);
-    Print("rigcal AprilGridDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_grid.Detect(g)); }, images));
-    Print("OpenCV aruco (36h11, borderBits 2, subpix)", Run([&](const cv::Mat& g) { return Aruco(g, dict, params); }, images));
-    Print("apriltag 3, stock tag36h11", Run([&](const cv::Mat& g) { return stock.Detect(g); }, images));
-    Print("apriltag 3, tag36h11 border widened to 2", Run([&](const cv::Mat& g) { return widened.Detect(g); }, images));
+    if (Selected("rigcal AprilGridDetector")) Print("rigcal AprilGridDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_grid.Detect(g)); }, images));
+    if (Selected("OpenCV aruco (36h11, borderBits 2, subpix)")) Print("OpenCV aruco (36h11, borderBits 2, subpix)", Run([&](const cv::Mat& g) { return Aruco(g, dict, params); }, images));
+    if (Selected("apriltag 3, stock tag36h11")) Print("apriltag 3, stock tag36h11", Run([&](const cv::Mat& g) { return stock.Detect(g); }, images));
+    if (Selected("apriltag 3, tag36h11 border widened to 2")) Print("apriltag 3, tag36h11 border widened to 2", Run([&](const cv::Mat& g) { return widened.Detect(g); }, images));
 
+    if (!g_only.empty() && !Selected("rigcal CheckerboardDetector") && !Selected("raw findChessboardCornersSB") &&
+        !Selected("findChessboardCorners + cornerSubPix"))
+      continue;
     const auto boards = Render(checker.board(0), w, h, views, 2000 + w);
     std::printf("Checkerboard 9x6, %dx%d\n", w, h);
-    Print("rigcal CheckerboardDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_checker.Detect(g)); }, boards));
+    if (Selected("rigcal CheckerboardDetector")) Print("rigcal CheckerboardDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_checker.Detect(g)); }, boards));
     std::map<const cv::Mat*, const Image*> truth_of;
     for (const auto& im : boards) truth_of[&im.gray] = &im;
-    Print("raw findChessboardCornersSB", Run([&](const cv::Mat& g) {
+    if (Selected("raw findChessboardCornersSB")) Print("raw findChessboardCornersSB", Run([&](const cv::Mat& g) {
             std::vector<cv::Point2f> pts;
             if (!cv::findChessboardCornersSB(g, cv::Size(9, 6), pts)) return Corners();
             return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
           }, boards));
-    Print("findChessboardCorners + cornerSubPix", Run([&](const cv::Mat& g) {
+    if (Selected("findChessboardCorners + cornerSubPix")) Print("findChessboardCorners + cornerSubPix", Run([&](const cv::Mat& g) {
             std::vector<cv::Point2f> pts;
             if (!cv::findChessboardCorners(g, cv::Size(9, 6), pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
               return Corners();
@@ -254,7 +297,7 @@ int main(int argc, char** argv) {
             return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
           }, boards));
   }
-  if (std::filesystem::is_directory(euroc)) {
+  if (g_only.empty() && std::filesystem::is_directory(euroc)) {
     std::printf("Real EuRoC images (%s): tags found of 36 fully visible, per image\n", euroc.c_str());
     for (const auto& e : std::filesystem::directory_iterator(euroc)) {
       const cv::Mat g = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
