@@ -27,3 +27,14 @@ function(rigcal_add_test module name)
   add_test(NAME ${module}/${name} COMMAND ${target})
   set_tests_properties(${module}/${name} PROPERTIES TIMEOUT 600)
 endfunction()
+
+# -DRIGCAL_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer on every
+# target of the project (libraries, tests, tools); UB aborts like a memory
+# error, so a test that hits either fails. tools/sanitize.sh builds and runs
+# the unit tests this way in build-asan/. Works with gcc and clang.
+option(RIGCAL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(RIGCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -39,7 +39,12 @@ bool ReadGrayImage(const std::string& path, cv::Mat* gray, std::string* problem)
     *problem = "cannot be opened";
     return false;
   }
-  std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)),
+                                 std::istreambuf_iterator<char>());
+  return DecodeGrayImage(bytes, gray, problem);
+}
+
+bool DecodeGrayImage(const std::vector<uchar>& bytes, cv::Mat* gray, std::string* problem) {
   if (bytes.empty()) {
     *problem = "file is empty (0 bytes)";
     return false;

@@ -151,7 +151,8 @@ DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
     if (t.result.status == DetectionStatus::kImageUnreadable) {
       ++out.num_unreadable[t.camera];
       out.warnings.push_back("skipped " + t.path + ": " +
-                             (t.result.warnings.empty() ? "unreadable" : t.result.warnings[0]));
+                             (t.result.warnings.empty() ? "unreadable" : t.result.warnings[0]) +
+                             "; replace it with a good copy or delete it");
       continue;
     }
     FrameObservations f;

@@ -17,6 +17,9 @@ using io_internal::JoinKeys;
 using io_internal::LineOf;
 using io_internal::MapEntry;
 
+// Largest tag size or square spacing taken for metres (see CheckPlausibleLength).
+constexpr double kMaxPlausibleLengthM = 2.0;
+
 // A key with its optional second spelling (yac's snake_case).
 struct KeySpec {
   std::string name;   // Kalibr spelling
@@ -105,6 +108,19 @@ class TargetEntry {
   double Double(const std::string& name, const std::string& expected) const {
     return io_internal::ReadDouble(found_.at(name).value, source_, FieldOf(name), expected);
   }
+  // Lengths in target.yaml are metres. A value above kMaxPlausibleLengthM is
+  // almost surely millimetres or centimetres by mistake (tagSize: 88): an
+  // error that says so, rather than a calibration off by a factor of 1000.
+  void CheckPlausibleLength(const std::string& name, double metres) const {
+    if (metres <= kMaxPlausibleLengthM) return;
+    std::ostringstream problem;
+    problem << "is " << metres << " m" << LineOfKey(name)
+            << ", implausibly large for a printed board (at most " << kMaxPlausibleLengthM
+            << " m accepted); lengths in target.yaml are metres: for " << metres
+            << " mm write " << FormatDouble(metres / 1000.0) << ", for " << metres << " cm write "
+            << FormatDouble(metres / 100.0);
+    throw InputError(source_, FieldOf(name), problem.str());
+  }
   // Re-throws a parameter Check() failure (field = Kalibr name) with the file,
   // the user's spelling of the key and its line.
   [[noreturn]] void Rethrow(const InputError& e) const {
@@ -165,6 +181,7 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
       params.tag_border_bits = target.Int("tagBorderBits", "1 or 2");
     }
     const int id = target.Has("id") ? target.Int("id", kIdExpected) : 0;
+    target.CheckPlausibleLength("tagSize", params.tag_size);
     try {
       return MakeAprilGrid(params, id);
     } catch (const InputError& e) {
@@ -181,6 +198,8 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
     params.row_spacing = target.Double("rowSpacingMeters", kPositive);
     params.col_spacing = target.Double("colSpacingMeters", kPositive);
     const int id = target.Has("id") ? target.Int("id", kIdExpected) : 0;
+    target.CheckPlausibleLength("rowSpacingMeters", params.row_spacing);
+    target.CheckPlausibleLength("colSpacingMeters", params.col_spacing);
     try {
       return MakeCheckerboard(params, id);
     } catch (const InputError& e) {

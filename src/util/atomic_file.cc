@@ -15,7 +15,11 @@
 
 namespace rigcal {
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
+namespace {
+
+// Writes `content` to a new temporary file next to `path`, flushed to disk
+// and made 0644; returns its name. On failure nothing is left behind.
+std::string WriteTemporary(const std::string& path, const std::string& content) {
   std::string tmpl = path + ".tmp.XXXXXX";
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');
@@ -47,13 +51,43 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   // mkstemp creates 0600; results are meant to be shared like any other file.
   ::fchmod(fd, 0644);
   if (::close(fd) != 0) {
+    const int err = errno;
     std::remove(tmp_path.c_str());
-    throw InputError(path, "", std::string("cannot close output file (") + std::strerror(errno) + ")");
+    throw InputError(path, "", std::string("cannot close output file (") + std::strerror(err) +
+                                   "); free disk space or choose another --out folder");
   }
+  return tmp_path;
+}
+
+void Rename(const std::string& tmp_path, const std::string& path) {
   if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {
     const int err = errno;
     std::remove(tmp_path.c_str());
     throw InputError(path, "", std::string("cannot replace output file (") + std::strerror(err) + ")");
+  }
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  Rename(WriteTemporary(path, content), path);
+}
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> temporaries;
+  try {
+    for (const auto& [path, content] : files) temporaries.push_back(WriteTemporary(path, content));
+  } catch (...) {
+    for (const std::string& tmp : temporaries) std::remove(tmp.c_str());
+    throw;
+  }
+  for (size_t i = 0; i < files.size(); ++i) {
+    try {
+      Rename(temporaries[i], files[i].first);
+    } catch (...) {
+      for (size_t k = i + 1; k < files.size(); ++k) std::remove(temporaries[k].c_str());
+      throw;
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core/mat.hpp>
 
@@ -26,6 +27,8 @@ struct DetectorOptions {
 // "truncated PNG (no IEND chunk)", "truncated JPEG (no end-of-image marker)")
 // for unreadable files. Never throws for file content.
 bool ReadGrayImage(const std::string& path, cv::Mat* gray, std::string* problem);
+// The same for the bytes of an image file (what ReadGrayImage does after reading it).
+bool DecodeGrayImage(const std::vector<unsigned char>& bytes, cv::Mat* gray, std::string* problem);
 
 // Not thread-safe (holds apriltag state): one per thread.
 class BoardDetector {

@@ -22,7 +22,10 @@
 // (the message lists the accepted keys; Kalibr has no other target keys, and
 // keys of other tools such as `codeOffset` are rejected rather than silently
 // ignored), duplicate keys, wrong types (text where a number is expected,
-// 3.5 where an integer is expected), sizes that are not positive, fewer than
+// 3.5 where an integer is expected), sizes that are not positive, lengths
+// (tagSize, rowSpacingMeters, colSpacingMeters) above 2 m, which are taken
+// for millimetres or centimetres by mistake (`tagSize: 88`; an integer number
+// of metres such as `tagSize: 1` is valid), fewer than
 // 2 rows or columns, unsupported target types (e.g. Kalibr's circlegrid),
 // duplicate board ids and overlapping tag id ranges.
 #pragma once

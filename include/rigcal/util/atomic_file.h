@@ -5,12 +5,22 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace rigcal {
 
 // Writes `content` to `path` atomically. Throws InputError naming `path` when
 // the folder is missing or not writable, or the disk is full.
 void WriteFileAtomically(const std::string& path, const std::string& content);
+
+// Writes several files as one output: every {path, content} goes to its own
+// temporary file first; only when all of them are written and fsync'ed are
+// they renamed into place, in the order given. When any write fails (full
+// disk, unwritable folder) every temporary is removed and no destination is
+// touched, so an earlier set of outputs survives complete, never half old,
+// half new. Throws InputError as WriteFileAtomically.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 // Reads a whole file; throws InputError naming `path` when it cannot be read.
 std::string ReadFileToString(const std::string& path);
