@@ -78,6 +78,16 @@ BoardPair BestBoardPair(const CameraBoardPoses& a, const CameraBoardPoses& b,
   return best;
 }
 
+// Stores a pose-level estimate in `m` with its status and, when it is not
+// usable, the diagnosis; returns the extrinsics to evaluate Table I at (the
+// estimate, or its closed-form start when the estimate is unusable).
+Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m) {
+  m->estimate = std::move(estimate);
+  m->status = StatusOf(m->estimate);
+  if (m->status != ModelStatus::kOk) m->reason = ReasonOf(m->estimate);
+  return m->estimate.IsUsable() ? m->estimate.T_a_b : m->estimate.T_a_b_closed_form;
+}
+
 // Minimum number of measurements each model needs before it is attempted.
 constexpr int kMinPosePairs = 1;
 constexpr int kMinPosePairsB = 2;
@@ -162,10 +172,7 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
     m.reason = "the two cameras never see the same board in the same frame";
     return m;
   }
-  m.estimate = EstimateModelA(pairs, options.estimator_options);
-  m.status = StatusOf(m.estimate);
-  if (m.status != ModelStatus::kOk) m.reason = ReasonOf(m.estimate);
-  const Rigid3 X = m.estimate.IsUsable() ? m.estimate.T_a_b : m.estimate.T_a_b_closed_form;
+  const Rigid3 X = SetEstimate(EstimateModelA(pairs, options.estimator_options), &m);
   m.prediction = PredictModelA(pairs, X);
   if (m.status == ModelStatus::kOk && options.pixel_level) {
     RefineAtPixelLevel(targets, ca, cb, BoardTopology::kIndependent, -1, options, &m);
@@ -192,10 +199,7 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
   }
   const std::vector<PosePair> pairs = MakePosePairs(a, best_p, b, best_q);
   m.num_measurements = static_cast<int>(pairs.size());
-  m.estimate = EstimateModelB(pairs, options.estimator_options);
-  m.status = StatusOf(m.estimate);
-  if (m.status != ModelStatus::kOk) m.reason = ReasonOf(m.estimate);
-  const Rigid3 X = m.estimate.IsUsable() ? m.estimate.T_a_b : m.estimate.T_a_b_closed_form;
+  const Rigid3 X = SetEstimate(EstimateModelB(pairs, options.estimator_options), &m);
   m.prediction = PredictModelB(pairs, X, m.estimate.T_w_v);
   m.theta = m.prediction.theta;
   if (m.status == ModelStatus::kOk && options.pixel_level) {
@@ -228,10 +232,7 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
     m.reason = "fewer than 2 relative motions";
     return m;
   }
-  m.estimate = EstimateModelC(in.motions, options.estimator_options, in.joint);
-  m.status = StatusOf(m.estimate);
-  if (m.status != ModelStatus::kOk) m.reason = ReasonOf(m.estimate);
-  const Rigid3 X = m.estimate.IsUsable() ? m.estimate.T_a_b : m.estimate.T_a_b_closed_form;
+  const Rigid3 X = SetEstimate(EstimateModelC(in.motions, options.estimator_options, in.joint), &m);
   m.prediction = PredictModelC(in.motions, X);
   return m;
 }

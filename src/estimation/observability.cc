@@ -12,17 +12,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-// "[0.00 0.00 1.00]", sign chosen so that the largest component is positive.
-std::string AxisString(Eigen::Vector3d v) {
-  v.normalize();
-  int k;
-  v.cwiseAbs().maxCoeff(&k);
-  if (v(k) < 0.0) v = -v;
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "[%.2f %.2f %.2f]", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
-  return buf;
-}
-
 std::string Sci(double x) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.1e", x);
@@ -49,9 +38,9 @@ std::string DescribeDirection(ModelKind kind, const Eigen::VectorXd& v,
   const char* names[2] = {"T_a_b", "T_w_v"};
   for (int u = 0; u < v.size() / 6; ++u) {
     const Eigen::Vector3d rot = v.segment<3>(6 * u), trans = v.segment<3>(6 * u + 3);
-    parts.push_back({std::string("rotation of ") + names[u] + " about " + AxisString(rot), rot,
+    parts.push_back({std::string("rotation of ") + names[u] + " about " + FormatAxis(rot), rot,
                      rot.squaredNorm(), false});
-    parts.push_back({std::string("translation of ") + names[u] + " along " + AxisString(trans),
+    parts.push_back({std::string("translation of ") + names[u] + " along " + FormatAxis(trans),
                      trans, trans.squaredNorm(), true});
   }
   std::sort(parts.begin(), parts.end(),
@@ -64,10 +53,10 @@ std::string DescribeDirection(ModelKind kind, const Eigen::VectorXd& v,
     const bool along_axis = dominant_axis.squaredNorm() > 0.0 && p.is_translation &&
                             std::abs(p.dir.normalized().dot(dominant_axis)) > 0.9;
     if (along_axis && p.text.find("T_a_b") != std::string::npos) {
-      text = "translation of T_a_b along the rotation axis " + AxisString(dominant_axis) +
+      text = "translation of T_a_b along the rotation axis " + FormatAxis(dominant_axis) +
              " of camera a";
       if (kind == ModelKind::kC)
-        text = "translation along the rotation axis " + AxisString(dominant_axis) + " of camera a";
+        text = "translation along the rotation axis " + FormatAxis(dominant_axis) + " of camera a";
     }
     if (!out.empty()) out += ", coupled with ";
     out += text;
@@ -176,7 +165,7 @@ std::string Advice(ModelKind kind, const ObservabilityDiagnosis& d, bool no_rota
            (kind == ModelKind::kC ? " (Model C: the larger the better, > 60 deg ideally)." : ".");
   }
   if (d.dominant_axis.squaredNorm() > 0.0) {
-    return "All rotations are about one axis " + AxisString(d.dominant_axis) +
+    return "All rotations are about one axis " + FormatAxis(d.dominant_axis) +
            " (e.g. planar motion); add " + what +
            " that rotate about a second, non-parallel axis (tilt or roll the rig by 20 deg or "
            "more).";

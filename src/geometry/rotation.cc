@@ -1,6 +1,7 @@
 #include "rigcal/geometry/rotation.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/SVD>
 
@@ -92,6 +93,17 @@ Eigen::Matrix3d LeftJacobianInverseSO3(const Eigen::Vector3d& omega) {
     b = (1.0 - theta * std::sin(theta) / (2.0 * (1.0 - std::cos(theta)))) / theta2;
   }
   return Eigen::Matrix3d::Identity() - 0.5 * K + b * K * K;
+}
+
+std::string FormatAxis(const Eigen::Vector3d& v) {
+  Eigen::Vector3d u = v.normalized();
+  int k;
+  u.cwiseAbs().maxCoeff(&k);
+  if (u(k) < 0.0) u = -u;
+  char buf[64];
+  // + 0.0 turns -0.00 into 0.00.
+  std::snprintf(buf, sizeof(buf), "[%.2f %.2f %.2f]", u.x() + 0.0, u.y() + 0.0, u.z() + 0.0);
+  return buf;
 }
 
 Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& m) {

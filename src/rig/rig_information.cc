@@ -17,16 +17,6 @@
 namespace rigcal::internal {
 namespace {
 
-std::string AxisString(Eigen::Vector3d v) {
-  v.normalize();
-  int k;
-  v.cwiseAbs().maxCoeff(&k);
-  if (v(k) < 0.0) v = -v;
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "[%.2f %.2f %.2f]", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
-  return buf;
-}
-
 // Inverse of a symmetric positive semi-definite matrix after Jacobi scaling; false when the
 // scaled matrix's eigenvalue ratio is below 1e-12 (singular information).
 bool InvertInformation(const Eigen::MatrixXd& info, Eigen::MatrixXd* inverse) {
@@ -159,13 +149,13 @@ ObservabilityDiagnosis DiagnoseInformation(const Matrix6d& info, double s_rot, d
     const Eigen::Vector3d rot = d.eigenvectors.col(i).head<3>();
     const Eigen::Vector3d trans = d.eigenvectors.col(i).tail<3>();
     std::string text = rot.squaredNorm() >= trans.squaredNorm()
-                           ? "rotation of " + name + " about " + AxisString(rot)
-                           : "translation of " + name + " along " + AxisString(trans);
+                           ? "rotation of " + name + " about " + FormatAxis(rot)
+                           : "translation of " + name + " along " + FormatAxis(trans);
     const double minor = std::min(rot.squaredNorm(), trans.squaredNorm());
     if (minor > 0.15) {
       text += rot.squaredNorm() >= trans.squaredNorm()
-                  ? ", coupled with translation along " + AxisString(trans)
-                  : ", coupled with rotation about " + AxisString(rot);
+                  ? ", coupled with translation along " + FormatAxis(trans)
+                  : ", coupled with rotation about " + FormatAxis(rot);
     }
     char value_text[48];
     std::snprintf(value_text, sizeof(value_text), " (eigenvalue %.1e)", value);

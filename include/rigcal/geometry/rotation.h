@@ -2,6 +2,7 @@
 // the chordal L2 mean. Rotation vectors `omega` are axis * angle in radians.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +37,10 @@ Eigen::Matrix3d LeftJacobianInverseSO3(const Eigen::Vector3d& omega);
 // (no unique mean, e.g. two rotations 180 degrees apart).
 Eigen::Matrix3d ChordalMeanRotation(const std::vector<Eigen::Matrix3d>& rotations,
                                     const std::vector<double>& weights = {});
+
+// A direction for messages: `v` normalised, its sign chosen so that the
+// largest component is positive, two decimals: "[0.00 0.00 1.00]".
+std::string FormatAxis(const Eigen::Vector3d& v);
 
 // Projects a 3x3 matrix onto the nearest rotation (Frobenius norm), by SVD.
 Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& m);
