@@ -88,6 +88,20 @@ Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m) {
   return m->estimate.IsUsable() ? m->estimate.T_a_b : m->estimate.T_a_b_closed_form;
 }
 
+// "frame: reason" for each measurement the pose-level estimator rejected;
+// `names[k]` names measurement k (a frame id, or "from->to" for a motion).
+void ListRejected(const std::vector<std::string>& names, ModelReport* m) {
+  for (int k : m->estimate.rejected) {
+    if (k < 0 || k >= static_cast<int>(names.size())) continue;
+    const double chi2 = k < static_cast<int>(m->estimate.measurement_chi2.size())
+                            ? m->estimate.measurement_chi2[k]
+                            : 0.0;
+    char why[96];
+    std::snprintf(why, sizeof(why), ": outlier (chi2 %.1f with 6 dof)", chi2);
+    m->rejected_frames.push_back(names[k] + why);
+  }
+}
+
 // Minimum number of measurements each model needs before it is attempted.
 constexpr int kMinPosePairs = 1;
 constexpr int kMinPosePairsB = 2;
@@ -150,6 +164,12 @@ void RefineAtPixelLevel(const TargetSet& targets, const PairCamera& a, const Pai
   }
   m->status = StatusOf(m->estimate);
   m->reason = m->status == ModelStatus::kOk ? "" : ReasonOf(m->estimate);
+  // The adjustment judged every view again: its rejections replace the pose level's.
+  m->rejected_frames.clear();
+  for (const RigRejectedView& v : r.rejected_views) {
+    m->rejected_frames.push_back(v.frame_id + ": camera " + (v.camera == 0 ? "a" : "b") +
+                                 ", board " + std::to_string(v.board_id) + ", " + v.reason);
+  }
 }
 
 ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const PairCamera& cb,
@@ -161,10 +181,13 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
   m.method = "pose-level maximum likelihood";
   const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   std::vector<PosePair> pairs;
+  std::vector<std::string> names;  // names[k]: the frame of pairs[k]
   for (const auto& [board, frames] : fa) {
     if (fb.count(board) == 0) continue;
-    std::vector<PosePair> p = MakePosePairs(a, board, b, board);
+    std::vector<std::string> ids;
+    std::vector<PosePair> p = MakePosePairs(a, board, b, board, &ids);
     pairs.insert(pairs.end(), p.begin(), p.end());
+    for (const PosePair& pp : p) names.push_back(ids.at(pp.frame));
   }
   m.num_measurements = static_cast<int>(pairs.size());
   if (static_cast<int>(pairs.size()) < kMinPosePairs) {
@@ -173,6 +196,7 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
     return m;
   }
   const Rigid3 X = SetEstimate(EstimateModelA(pairs, options.estimator_options), &m);
+  ListRejected(names, &m);
   m.prediction = PredictModelA(pairs, X);
   if (m.status == ModelStatus::kOk && options.pixel_level) {
     RefineAtPixelLevel(targets, ca, cb, BoardTopology::kIndependent, -1, options, &m);
@@ -197,9 +221,12 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
     m.num_measurements = best_n;
     return m;
   }
-  const std::vector<PosePair> pairs = MakePosePairs(a, best_p, b, best_q);
+  std::vector<std::string> ids, names;
+  const std::vector<PosePair> pairs = MakePosePairs(a, best_p, b, best_q, &ids);
+  for (const PosePair& pp : pairs) names.push_back(ids.at(pp.frame));
   m.num_measurements = static_cast<int>(pairs.size());
   const Rigid3 X = SetEstimate(EstimateModelB(pairs, options.estimator_options), &m);
+  ListRejected(names, &m);
   m.prediction = PredictModelB(pairs, X, m.estimate.T_w_v);
   m.theta = m.prediction.theta;
   if (m.status == ModelStatus::kOk && options.pixel_level) {
@@ -233,6 +260,11 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
     return m;
   }
   const Rigid3 X = SetEstimate(EstimateModelC(in.motions, options.estimator_options, in.joint), &m);
+  std::vector<std::string> names;
+  for (const MotionPair& mp : in.motions) {
+    names.push_back(in.frame_ids.at(mp.from) + "->" + in.frame_ids.at(mp.to));
+  }
+  ListRejected(names, &m);
   m.prediction = PredictModelC(in.motions, X);
   return m;
 }

@@ -1,5 +1,6 @@
 #include "rigcal/cli/calibrate_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -67,6 +68,24 @@ std::vector<fs::path> PrepareOutputFolder(const std::string& out_dir) {
   }
   fs::remove(probe, ec);
   return created;
+}
+
+// On exit status 3 only results.json describes OUTDIR: removes the
+// calibration files an earlier successful run left there (camchain.yaml,
+// report.html, stereo_*.yaml), so that no script picks up a calibration the
+// current data does not support. Returns the names removed, sorted.
+std::vector<std::string> RemoveStaleCalibrationFiles(const fs::path& out) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(out, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool stereo = name.rfind("stereo_", 0) == 0 && e.path().extension() == ".yaml";
+    if (!(name == "camchain.yaml" || name == "report.html" || stereo)) continue;
+    std::error_code rm;
+    if (e.is_regular_file(rm) && fs::remove(e.path(), rm)) removed.push_back(name);
+  }
+  std::sort(removed.begin(), removed.end());
+  return removed;
 }
 
 CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::string>& models,
@@ -172,7 +191,14 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   const fs::path out(out_dir);
   if (!report.AllPairsCalibrated()) {
     WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
+    const std::vector<std::string> stale = RemoveStaleCalibrationFiles(out);
     std::cout << ConsoleSummary(report);
+    if (!stale.empty()) {
+      std::string names;
+      for (const std::string& f : stale) names += (names.empty() ? "" : ", ") + f;
+      std::cerr << "rigcal calibrate: removed the earlier run's " << names << " from "
+                << out_dir << " (they no longer match results.json)\n";
+    }
     std::cerr << "rigcal calibrate: " << UnobservableMessage(report) << "\n";
     return static_cast<int>(ExitCode::kUnobservable);
   }

@@ -7,6 +7,20 @@ namespace rigcal {
 using internal::Format;
 using internal::Num;
 
+namespace {
+
+// "           rejected 2 frame(s): f1: why; f2: why\n" (the first five), or "" for none.
+std::string RejectedLine(const std::vector<std::string>& rejected) {
+  if (rejected.empty()) return "";
+  std::string out = Format("           rejected %zu frame(s):", rejected.size());
+  for (size_t i = 0; i < rejected.size() && i < 5; ++i) {
+    out += " " + rejected[i] + (i + 1 < rejected.size() ? ";" : "");
+  }
+  return out + (rejected.size() > 5 ? " ...\n" : "\n");
+}
+
+}  // namespace
+
 std::string ConsoleSummary(const CalibrationReport& report) {
   std::string out;
   out += "cameras\n";
@@ -17,13 +31,7 @@ std::string ConsoleSummary(const CalibrationReport& report) {
                   CameraModelName(c.camera.model_id).c_str(), c.camera.fx(), c.camera.fy(),
                   c.camera.cx(), c.camera.cy(), c.reprojection_rms_px, c.num_frames_used,
                   c.intrinsics_given ? "given" : "calibrated");
-    if (!c.rejected_frames.empty()) {
-      out += Format("           rejected %zu frame(s):", c.rejected_frames.size());
-      for (size_t i = 0; i < c.rejected_frames.size() && i < 5; ++i) {
-        out += " " + c.rejected_frames[i] + (i + 1 < c.rejected_frames.size() ? ";" : "");
-      }
-      out += c.rejected_frames.size() > 5 ? " ...\n" : "\n";
-    }
+    out += RejectedLine(c.rejected_frames);
   }
   for (const PairReport& p : report.pairs) {
     const std::string a = report.cameras.at(p.camera_a).name;
@@ -48,6 +56,7 @@ std::string ConsoleSummary(const CalibrationReport& report) {
       if (m.status != ModelStatus::kOk && !m.reason.empty()) {
         out += "         " + m.reason + "\n";
       }
+      out += RejectedLine(m.rejected_frames);
     }
     out += p.recommended ? Format("  recommended: Model %c. ", p.recommended)
                          : std::string("  no model can be recommended. ");

@@ -78,7 +78,12 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
     std::string diag = m.reason;
     for (const auto& d : m.estimate.observability.directions) diag += (diag.empty() ? "" : "; ") + d;
     if (!m.estimate.observability.advice.empty() && m.status != ModelStatus::kOk) {
-      diag += " &mdash; " + m.estimate.observability.advice;
+      diag += " \u2014 " + m.estimate.observability.advice;
+    }
+    if (!m.rejected_frames.empty()) {
+      diag += (diag.empty() ? "" : "; ") + std::string("rejected ") +
+              std::to_string(m.rejected_frames.size()) + " frame(s):";
+      for (const std::string& r : m.rejected_frames) diag += " " + r + ";";
     }
     h += Format("<tr%s><td>%c (%s)</td><td>%s</td>", p.recommended == m.model ? " class=\"rec\"" : "",
                 m.model, eq, ModelStatusName(m.status));

@@ -98,6 +98,7 @@ Json ModelJson(const ModelReport& m) {
   j["iterations"] = e.iterations;
   j["termination"] = e.termination;
   j["rejected"] = e.rejected;
+  j["rejected_frames"] = m.rejected_frames;
   if (m.model == 'B' && ok) {
     j["T_w_v"] = MatrixJson(e.T_w_v.ToMatrix());
     j["cov_w_v"] = MatrixJson(e.cov_w_v);

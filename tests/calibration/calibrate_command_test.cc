@@ -147,8 +147,17 @@ TEST(Calibrate, ShippedStereoSetCalibratesAsInTheQuickStart) {
 
 TEST(Calibrate, PureTranslationIsExit3WithDiagnosisOnly) {
   const std::string out = testing::MakeTempDir("calibrate_degenerate");
+  // An earlier successful run's outputs must not survive next to the diagnosis;
+  // files that are not rigcal's stay.
+  for (const char* f : {"camchain.yaml", "report.html", "stereo_cam0_cam1.yaml", "notes.txt"}) {
+    testing::WriteTextFile(out + "/" + f, "earlier run\n");
+  }
   const Outcome r = Calibrate({TestImages("degenerate_translation"), "--out", out});
   EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "stereo_cam0_cam1.yaml"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "notes.txt"));
+  EXPECT_NE(r.err.find("removed the earlier run's camchain.yaml, report.html"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("no rotation"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("Rotate the rig"), std::string::npos) << r.err;
   const Json j = ReadJson(out + "/results.json");

@@ -222,12 +222,10 @@ TEST(Outliers, CheckerboardTurnedBy180DegreesStaysWithinThreeSigma) {
   EXPECT_TRUE(c.run.pose_rejected.empty());
 }
 
-// Disabled until the pixel-level adjustment's rejected views reach
-// results.json: RunRigBundleAdjustment rejects these frames (its
-// rejected_views: "RMS ... (outlier view)", "too few corners after outlier
-// rejection"), but src/calibration/pair_models.cc (RefineAtPixelLevel) drops
-// that list, and Model A's `rejected` then is empty.
-TEST(Outliers, DISABLED_PairLevelOutliersAreListedInResultsJson) {
+// Frames only the pair shows as wrong are rejected by the pixel-level
+// adjustment (RigBundleAdjustmentResult::rejected_views) and listed under
+// pairs[0].models.A.rejected_frames as "frame: camera b, board 0, reason".
+TEST(Outliers, PairLevelOutliersAreListedInResultsJson) {
   for (const OutlierCase* c : {&AprilGridCase(), &CheckerboardCase()}) {
     for (const std::string& f : c->pair_level_bad) EXPECT_TRUE(c->run.Listed(f)) << f;
   }

@@ -47,6 +47,10 @@ struct ModelReport {
   std::vector<Eigen::MatrixXd> adjusted_intrinsics_cov;
   // How the estimate was made, e.g. "pixel-level bundle adjustment".
   std::string method;
+  // Frames the estimate left out as outliers, "frame: reason" (pose level: the measurements
+  // the chi-square test rejected; pixel level: the views the bundle adjustment rejected,
+  // naming the camera, "a" or "b", and the board).
+  std::vector<std::string> rejected_frames;
 };
 
 struct CameraReport {
