@@ -10,9 +10,11 @@ rigcal_add_library(estimation
     model_ax_b.cc
     model_ax_yb.cc
     model_ax_xb.cc
+    model_ax_xb_scaled.cc
     solvers/kronecker_rotation.cc
     solvers/solve_ax_b.cc
     solvers/solve_ax_yb_shah.cc
     solvers/solve_ax_xb_park_martin.cc
+    solvers/solve_ax_xb_scaled.cc
   DEPS rigcal_geometry rigcal_util Eigen3::Eigen Ceres::ceres)
 target_include_directories(rigcal_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -41,14 +41,19 @@ Eigen::MatrixXd JointWhitening(const NuisanceModel& model, const std::vector<int
 }
 
 // Evaluates `cost` at the given blocks; fills the 12 residuals and, if `tangent_jac` is not
-// null, the tangent-space Jacobians (12 x 6 per block).
+// null, the tangent-space Jacobians (12 x 6 per 7-double SE(3) block, 12 x 1 per scalar).
 void EvaluateTangent(const ceres::CostFunction& cost, const std::vector<const double*>& params,
                      Eigen::Matrix<double, 12, 1>* residual,
-                     std::vector<Eigen::Matrix<double, 12, 6>>* tangent_jac) {
+                     std::vector<Eigen::MatrixXd>* tangent_jac) {
   const size_t nb = params.size();
-  std::vector<RowMajorMatrix> amb(nb, RowMajorMatrix(12, 7));
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  RIGCAL_CHECK_EQ(sizes.size(), nb);
+  std::vector<RowMajorMatrix> amb(nb);
   std::vector<double*> ptrs(nb);
-  for (size_t j = 0; j < nb; ++j) ptrs[j] = amb[j].data();
+  for (size_t j = 0; j < nb; ++j) {
+    amb[j].resize(12, sizes[j]);
+    ptrs[j] = amb[j].data();
+  }
   RIGCAL_CHECK(cost.Evaluate(params.data(), residual->data(),
                              tangent_jac != nullptr ? ptrs.data() : nullptr))
       << "cost function evaluation failed";
@@ -56,10 +61,25 @@ void EvaluateTangent(const ceres::CostFunction& cost, const std::vector<const do
   tangent_jac->resize(nb);
   Se3LeftManifold manifold;
   for (size_t j = 0; j < nb; ++j) {
+    if (sizes[j] != 7) {
+      (*tangent_jac)[j] = amb[j];  // Euclidean scalar block
+      continue;
+    }
     Matrix76 plus;
     manifold.PlusJacobian(params[j], plus.data());
     (*tangent_jac)[j] = amb[j] * plus;
   }
+}
+
+// Parameter pointers of one measurement's cost: unknowns, scalars, nuisance.
+std::vector<const double*> CostParams(const std::vector<std::array<double, 7>>& unknowns,
+                                      const std::vector<double>& scalars,
+                                      const std::array<double, 7>& nuisance) {
+  std::vector<const double*> params;
+  for (const auto& u : unknowns) params.push_back(u.data());
+  for (const double& x : scalars) params.push_back(&x);
+  params.push_back(nuisance.data());
+  return params;
 }
 
 std::vector<std::array<double, 7>> Pack(const std::vector<Rigid3>& transforms) {
@@ -164,6 +184,8 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
                                  bool robust)
     : model_(model), active_(active), options_(options) {
   unknowns_ = Pack(state.unknowns);
+  scalars_ = state.scalars;
+  RIGCAL_CHECK_EQ(static_cast<int>(scalars_.size()), model.num_scalars);
   for (int k : active_) nuisance_.push_back(PackRigid3(state.nuisance[k]));
   if (robust && !model.correlated()) {
     if (options.robust_loss == RobustLoss::kHuber) {
@@ -177,12 +199,14 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(po);
   for (auto& u : unknowns_) problem_->AddParameterBlock(u.data(), 7, &manifold_);
+  for (double& x : scalars_) problem_->AddParameterBlock(&x, 1);
   for (auto& p : nuisance_) problem_->AddParameterBlock(p.data(), 7, &manifold_);
-  const int nu = model.num_unknowns;
+  const int nu = model.num_unknowns + model.num_scalars;  // group blocks before the nuisance
   if (!model.correlated()) {
     for (size_t i = 0; i < active_.size(); ++i) {
       std::vector<double*> blocks;
       for (auto& u : unknowns_) blocks.push_back(u.data());
+      for (double& x : scalars_) blocks.push_back(&x);
       blocks.push_back(nuisance_[i].data());
       problem_->AddResidualBlock(WhitenedCost(model, active_[i]).release(), loss_.get(), blocks);
     }
@@ -192,6 +216,7 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
   std::vector<std::vector<int>> indices;
   std::vector<double*> blocks;
   for (auto& u : unknowns_) blocks.push_back(u.data());
+  for (double& x : scalars_) blocks.push_back(&x);
   for (size_t i = 0; i < active_.size(); ++i) {
     inner.emplace_back(model.make_cost(active_[i], Matrix6d::Identity(), Matrix6d::Identity()));
     std::vector<int> idx;
@@ -200,7 +225,8 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
     indices.push_back(idx);
     blocks.push_back(nuisance_[i].data());
   }
-  const std::vector<int> sizes(blocks.size(), 7);
+  std::vector<int> sizes(blocks.size(), 7);
+  for (int j = 0; j < model.num_scalars; ++j) sizes[model.num_unknowns + j] = 1;
   problem_->AddResidualBlock(new CorrelatedCostFunction(std::move(inner), std::move(indices), sizes,
                                                         JointWhitening(model, active_)),
                              nullptr, blocks);
@@ -216,6 +242,7 @@ ceres::Solver::Summary NuisanceProblem::Solve() {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (auto& p : nuisance_) ordering->AddElementToGroup(p.data(), 0);
     for (auto& u : unknowns_) ordering->AddElementToGroup(u.data(), 1);
+    for (double& x : scalars_) ordering->AddElementToGroup(&x, 1);
     so.linear_solver_ordering = ordering;
   }
   ceres::Solver::Summary summary;
@@ -226,21 +253,30 @@ ceres::Solver::Summary NuisanceProblem::Solve() {
 void NuisanceProblem::CopyTo(NuisanceState* state) const {
   state->unknowns.clear();
   for (const auto& u : unknowns_) state->unknowns.push_back(UnpackRigid3(u.data()));
+  state->scalars = scalars_;
   for (size_t i = 0; i < active_.size(); ++i) {
     state->nuisance[active_[i]] = UnpackRigid3(nuisance_[i].data());
   }
 }
 
-bool NuisanceProblem::Covariance(std::vector<Matrix6d>* covs, std::string* message) {
+namespace {
+
+ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   // SuiteSparseQR is ~10x faster than Eigen's SparseQR on these problems.
   co.sparse_linear_algebra_library_type =
       ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
                                                                             : ceres::EIGEN_SPARSE;
-  co.num_threads = options_.num_threads;
+  co.num_threads = options.num_threads;
   co.apply_loss_function = true;
-  ceres::Covariance covariance(co);
+  return co;
+}
+
+}  // namespace
+
+bool NuisanceProblem::Covariance(std::vector<Matrix6d>* covs, std::string* message) {
+  ceres::Covariance covariance(CovarianceOptions(options_));
   std::vector<std::pair<const double*, const double*>> blocks;
   for (const auto& u : unknowns_) blocks.emplace_back(u.data(), u.data());
   if (!covariance.Compute(blocks, problem_.get())) {
@@ -259,12 +295,56 @@ bool NuisanceProblem::Covariance(std::vector<Matrix6d>* covs, std::string* messa
   return true;
 }
 
+bool NuisanceProblem::JointCovariance(Eigen::MatrixXd* cov, std::string* message) {
+  // Blocks [X; Y; scalars] with their tangent offsets and sizes.
+  std::vector<const double*> ptrs;
+  std::vector<int> offset, size;
+  int dim = 0;
+  for (const auto& u : unknowns_) {
+    ptrs.push_back(u.data());
+    offset.push_back(dim);
+    size.push_back(6);
+    dim += 6;
+  }
+  for (const double& x : scalars_) {
+    ptrs.push_back(&x);
+    offset.push_back(dim);
+    size.push_back(1);
+    dim += 1;
+  }
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (size_t i = 0; i < ptrs.size(); ++i) {
+    for (size_t j = i; j < ptrs.size(); ++j) blocks.emplace_back(ptrs[i], ptrs[j]);
+  }
+  ceres::Covariance covariance(CovarianceOptions(options_));
+  if (!covariance.Compute(blocks, problem_.get())) {
+    *message = "ceres::Covariance failed (rank-deficient Jacobian)";
+    return false;
+  }
+  cov->resize(dim, dim);
+  for (size_t i = 0; i < ptrs.size(); ++i) {
+    for (size_t j = i; j < ptrs.size(); ++j) {
+      RowMajorMatrix c(size[i], size[j]);
+      if (!covariance.GetCovarianceBlockInTangentSpace(ptrs[i], ptrs[j], c.data())) {
+        *message = "ceres::Covariance could not return a block";
+        return false;
+      }
+      cov->block(offset[i], offset[j], size[i], size[j]) = c;
+      cov->block(offset[j], offset[i], size[j], size[i]) = c.transpose();
+    }
+  }
+  *cov = 0.5 * (*cov + cov->transpose());
+  return true;
+}
+
 Eigen::MatrixXd MarginalFisherInformation(const NuisanceModel& model,
                                           const std::vector<int>& active,
                                           const NuisanceState& state) {
   const int nu = model.num_unknowns;
-  const int du = 6 * nu;
+  const int ns = model.num_scalars;
+  const int du = model.tangent_size();
   const auto unknowns = Pack(state.unknowns);
+  RIGCAL_CHECK_EQ(static_cast<int>(state.scalars.size()), ns);
   const int n = static_cast<int>(active.size());
   // Per measurement: tangent Jacobians [J_u (12 x du), J_n (12 x 6)].
   std::vector<Eigen::MatrixXd> ju(n);
@@ -272,19 +352,18 @@ Eigen::MatrixXd MarginalFisherInformation(const NuisanceModel& model,
   for (int i = 0; i < n; ++i) {
     const int k = active[i];
     const auto nuisance = PackRigid3(state.nuisance[k]);
-    std::vector<const double*> params;
-    for (const auto& u : unknowns) params.push_back(u.data());
-    params.push_back(nuisance.data());
+    const std::vector<const double*> params = CostParams(unknowns, state.scalars, nuisance);
     std::unique_ptr<ceres::CostFunction> cost =
         model.correlated() ? std::unique_ptr<ceres::CostFunction>(
                                  model.make_cost(k, Matrix6d::Identity(), Matrix6d::Identity()))
                            : WhitenedCost(model, k);
     Eigen::Matrix<double, 12, 1> r;
-    std::vector<Eigen::Matrix<double, 12, 6>> jac;
+    std::vector<Eigen::MatrixXd> jac;
     EvaluateTangent(*cost, params, &r, &jac);
     ju[i].resize(12, du);
     for (int u = 0; u < nu; ++u) ju[i].middleCols<6>(6 * u) = jac[u];
-    jn[i] = jac[nu];
+    for (int j = 0; j < ns; ++j) ju[i].col(6 * nu + j) = jac[nu + j];
+    jn[i] = jac[nu + ns];
   }
   if (!model.correlated()) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(du, du);
@@ -310,8 +389,10 @@ Eigen::MatrixXd MarginalFisherInformation(const NuisanceModel& model,
 }
 
 void RefineNuisance(const NuisanceModel& model, int k, const std::vector<Rigid3>& unknowns,
-                    Rigid3* nuisance) {
+                    Rigid3* nuisance, const std::vector<double>& scalars) {
   auto u = Pack(unknowns);
+  std::vector<double> sc = scalars;
+  RIGCAL_CHECK_EQ(static_cast<int>(sc.size()), model.num_scalars);
   auto p = PackRigid3(*nuisance);
   Se3LeftManifold manifold;
   ceres::Problem::Options po;
@@ -322,6 +403,11 @@ void RefineNuisance(const NuisanceModel& model, int k, const std::vector<Rigid3>
     problem.AddParameterBlock(x.data(), 7, &manifold);
     problem.SetParameterBlockConstant(x.data());
     blocks.push_back(x.data());
+  }
+  for (double& x : sc) {
+    problem.AddParameterBlock(&x, 1);
+    problem.SetParameterBlockConstant(&x);
+    blocks.push_back(&x);
   }
   problem.AddParameterBlock(p.data(), 7, &manifold);
   blocks.push_back(p.data());
@@ -337,11 +423,9 @@ void RefineNuisance(const NuisanceModel& model, int k, const std::vector<Rigid3>
 double MeasurementChi2(const NuisanceModel& model, int k, const NuisanceState& state) {
   const auto unknowns = Pack(state.unknowns);
   const auto nuisance = PackRigid3(state.nuisance[k]);
-  std::vector<const double*> params;
-  for (const auto& u : unknowns) params.push_back(u.data());
-  params.push_back(nuisance.data());
   Eigen::Matrix<double, 12, 1> r;
-  EvaluateTangent(*WhitenedCost(model, k), params, &r, nullptr);
+  EvaluateTangent(*WhitenedCost(model, k), CostParams(unknowns, state.scalars, nuisance), &r,
+                  nullptr);
   return r.squaredNorm();
 }
 
@@ -357,13 +441,10 @@ double TotalChi2(const NuisanceModel& model, const std::vector<int>& active,
   Eigen::VectorXd e(12 * n);
   for (int i = 0; i < n; ++i) {
     const auto nuisance = PackRigid3(state.nuisance[active[i]]);
-    std::vector<const double*> params;
-    for (const auto& u : unknowns) params.push_back(u.data());
-    params.push_back(nuisance.data());
     std::unique_ptr<ceres::CostFunction> cost(
         model.make_cost(active[i], Matrix6d::Identity(), Matrix6d::Identity()));
     Eigen::Matrix<double, 12, 1> r;
-    EvaluateTangent(*cost, params, &r, nullptr);
+    EvaluateTangent(*cost, CostParams(unknowns, state.scalars, nuisance), &r, nullptr);
     e.segment<12>(12 * i) = r;
   }
   return (JointWhitening(model, active).triangularView<Eigen::Lower>() * e).squaredNorm();

@@ -19,23 +19,28 @@
 namespace rigcal::internal {
 
 // Builds measurement k's cost function with the given sqrt informations (identity: raw
-// errors). Its parameter blocks are the unknowns (X[, Y]) then nuisance k, 7 doubles each;
+// errors). Its parameter blocks are the unknowns (X[, Y]), 7 doubles each, then the scalar
+// unknowns (NuisanceModel::num_scalars, 1 double each, Euclidean), then nuisance k (7 doubles);
 // its 12 residuals are camera a's then camera b's tangent errors.
 using CostFactory = std::function<ceres::CostFunction*(int k, const Matrix6d& sqrt_info_a,
                                                        const Matrix6d& sqrt_info_b)>;
 
 struct NuisanceModel {
   int num_unknowns = 1;         // 1 (X) or 2 (X, Y)
+  int num_scalars = 0;          // scalar unknowns after X[, Y] (Model C with scale: ln s)
   std::vector<Matrix6d> cov_a;  // per measurement (the marginal blocks when `joint` is set)
   std::vector<Matrix6d> cov_b;
   MotionJointCovariance joint;  // optional dense joint covariances (Model C)
   CostFactory make_cost;
   int size() const { return static_cast<int>(cov_a.size()); }
   bool correlated() const { return !joint.empty(); }
+  // Tangent dimension of all unknowns: [X; Y; scalars].
+  int tangent_size() const { return 6 * num_unknowns + num_scalars; }
 };
 
 struct NuisanceState {
   std::vector<Rigid3> unknowns;  // X[, Y]
+  std::vector<double> scalars;   // NuisanceModel::num_scalars values
   std::vector<Rigid3> nuisance;  // one per measurement (all of them, used or not)
 };
 
@@ -56,29 +61,32 @@ class NuisanceProblem {
   void CopyTo(NuisanceState* state) const;
   // Tangent-space covariances of the unknowns (ceres::Covariance, marginal over nuisance).
   bool Covariance(std::vector<Matrix6d>* covs, std::string* message);
+  // Joint tangent-space covariance of all unknowns [X; Y; scalars] (tangent_size() square).
+  bool JointCovariance(Eigen::MatrixXd* cov, std::string* message);
 
  private:
   const NuisanceModel& model_;
   std::vector<int> active_;
   EstimatorOptions options_;
   std::vector<std::array<double, 7>> unknowns_;
+  std::vector<double> scalars_;
   std::vector<std::array<double, 7>> nuisance_;  // indexed like active_
   Se3LeftManifold manifold_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::Problem> problem_;
 };
 
-// Marginal Fisher information (6U x 6U, U = num_unknowns) of the unknowns over the active
+// Marginal Fisher information (tangent_size() square: 6U + scalars) of the unknowns over the active
 // measurements at `state`: J^T J of the whitened residuals in the tangent space, with the
 // nuisance eliminated by the Schur complement.
 Eigen::MatrixXd MarginalFisherInformation(const NuisanceModel& model,
                                           const std::vector<int>& active,
                                           const NuisanceState& state);
 
-// Re-optimises nuisance k alone with the unknowns fixed (for rejected or closed-form-only
-// measurements).
+// Re-optimises nuisance k alone with the unknowns (and scalars) fixed (for rejected or
+// closed-form-only measurements).
 void RefineNuisance(const NuisanceModel& model, int k, const std::vector<Rigid3>& unknowns,
-                    Rigid3* nuisance);
+                    Rigid3* nuisance, const std::vector<double>& scalars = {});
 
 // chi2 of measurement k at `state`: e_a' S_a^-1 e_a + e_b' S_b^-1 e_b with its marginal
 // covariances (correlations with other measurements ignored).

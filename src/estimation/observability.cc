@@ -31,12 +31,18 @@ struct Part {
   bool is_translation;
 };
 
-// Describes one eigenvector of the normalised information (6 or 12 entries).
+// Describes one eigenvector of the normalised information (6 or 12 entries, then scalars).
 std::string DescribeDirection(ModelKind kind, const Eigen::VectorXd& v,
-                              const Eigen::Vector3d& dominant_axis) {
+                              const Eigen::Vector3d& dominant_axis,
+                              const std::vector<ScalarUnknown>& scalars) {
   std::vector<Part> parts;
   const char* names[2] = {"T_a_b", "T_w_v"};
-  for (int u = 0; u < v.size() / 6; ++u) {
+  const int num_se3 = static_cast<int>(v.size() - scalars.size()) / 6;
+  for (size_t j = 0; j < scalars.size(); ++j) {
+    const double w = v(6 * num_se3 + j);
+    parts.push_back({scalars[j].name, Eigen::Vector3d::Zero(), w * w, false});
+  }
+  for (int u = 0; u < num_se3; ++u) {
     const Eigen::Vector3d rot = v.segment<3>(6 * u), trans = v.segment<3>(6 * u + 3);
     parts.push_back({std::string("rotation of ") + names[u] + " about " + FormatAxis(rot), rot,
                      rot.squaredNorm(), false});
@@ -116,9 +122,11 @@ void FillThetaStatistics(const std::vector<Eigen::Vector3d>& rotations, Observab
   if (ev(2) > 0.0 && ev(1) < 1e-2 * ev(2)) d->dominant_axis = eig.eigenvectors().col(2);
 }
 
-// S F S / n with S the RMS measurement sigmas (rotation, translation) per tangent entry.
+// S F S / n with S the RMS measurement sigmas (rotation, translation) per tangent entry
+// (scalars: the translation sigma over ScalarUnknown::length).
 Eigen::MatrixXd NormalisedInformation(const Eigen::MatrixXd& fisher, const NuisanceModel& model,
-                                      const std::vector<int>& active) {
+                                      const std::vector<int>& active,
+                                      const std::vector<ScalarUnknown>& scalars) {
   double var_rot = 0.0, var_trans = 0.0;
   for (int k : active) {
     var_rot += (model.cov_a[k].topLeftCorner<3, 3>().trace() +
@@ -131,16 +139,24 @@ Eigen::MatrixXd NormalisedInformation(const Eigen::MatrixXd& fisher, const Nuisa
   const double n = std::max<size_t>(active.size(), 1);
   const int dim = static_cast<int>(fisher.rows());
   Eigen::VectorXd s(dim);
-  for (int i = 0; i < dim; ++i) s(i) = std::sqrt(((i % 6) < 3 ? var_rot : var_trans) / n);
+  const int num_se3_entries = dim - static_cast<int>(scalars.size());
+  for (int i = 0; i < dim; ++i) {
+    if (i >= num_se3_entries) {
+      s(i) = std::sqrt(var_trans / n) / scalars[i - num_se3_entries].length;
+      continue;
+    }
+    s(i) = std::sqrt(((i % 6) < 3 ? var_rot : var_trans) / n);
+  }
   const Eigen::MatrixXd fn = s.asDiagonal() * fisher * s.asDiagonal() / n;
   return 0.5 * (fn + fn.transpose());
 }
 
 // Counts the unobservable and weak eigenvalues; returns the number of unobservable
-// directions that are (> 90%) translation.
-int CountDirections(ObservabilityDiagnosis* d) {
+// directions that are (> 90%) translation. The last `num_scalars` entries are scalars.
+int CountDirections(ObservabilityDiagnosis* d, int num_scalars) {
   int translation_null = 0;
   const int dim = static_cast<int>(d->eigenvalues.size());
+  const int num_se3 = (dim - num_scalars) / 6;
   for (int i = 0; i < dim; ++i) {
     const double ev = d->eigenvalues(i);
     if (ev >= d->unobservable_threshold) {
@@ -149,7 +165,7 @@ int CountDirections(ObservabilityDiagnosis* d) {
     }
     ++d->num_unobservable;
     double trans = 0.0;
-    for (int u = 0; u < dim / 6; ++u) {
+    for (int u = 0; u < num_se3; ++u) {
       trans += d->eigenvectors.col(i).segment<3>(6 * u + 3).squaredNorm();
     }
     if (trans > 0.9) ++translation_null;
@@ -177,17 +193,29 @@ std::string Advice(ModelKind kind, const ObservabilityDiagnosis& d, bool no_rota
   return "Add " + what + " that vary the rig's orientation about different axes.";
 }
 
+// The scalar that makes up more than half of unit vector v (whose last `num_scalars` entries
+// are the scalars), or -1: such a direction is named by the scalar alone.
+int DominantScalar(const Eigen::VectorXd& v, int num_scalars) {
+  for (int j = 0; j < num_scalars; ++j) {
+    const double w = v(v.size() - num_scalars + j);
+    if (w * w > 0.5) return j;
+  }
+  return -1;
+}
+
 }  // namespace
 
 ObservabilityDiagnosis Diagnose(ModelKind kind, const Eigen::MatrixXd& fisher,
                                 const NuisanceModel& model, const std::vector<int>& active,
                                 const std::vector<Eigen::Vector3d>& rotations,
-                                const EstimatorOptions& options) {
+                                const EstimatorOptions& options,
+                                const std::vector<ScalarUnknown>& scalars) {
   ObservabilityDiagnosis d;
   d.unobservable_threshold = options.unobservable_eigenvalue;
   d.weak_threshold = options.weak_eigenvalue;
   FillThetaStatistics(rotations, &d);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(NormalisedInformation(fisher, model, active));
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      NormalisedInformation(fisher, model, active, scalars));
   d.eigenvalues = eig.eigenvalues();
   d.eigenvectors = eig.eigenvectors();
   if (!d.eigenvalues.allFinite()) {
@@ -197,7 +225,9 @@ ObservabilityDiagnosis Diagnose(ModelKind kind, const Eigen::MatrixXd& fisher,
     return d;
   }
   // Three unobservable translation directions: "all of xi" (and eta), said once.
-  const bool no_rotation = CountDirections(&d) >= 3 && kind != ModelKind::kA;
+  const int num_scalars = static_cast<int>(scalars.size());
+  const bool no_rotation = CountDirections(&d, num_scalars) >= 3 && kind != ModelKind::kA;
+  std::vector<bool> scalar_flagged(scalars.size(), false);
   if (no_rotation) {
     d.directions.push_back(
         kind == ModelKind::kC
@@ -211,12 +241,28 @@ ObservabilityDiagnosis Diagnose(ModelKind kind, const Eigen::MatrixXd& fisher,
     const double ev = d.eigenvalues(i);
     if (ev >= d.weak_threshold) break;
     const bool unobservable = ev < d.unobservable_threshold;
+    const Eigen::VectorXd v = d.eigenvectors.col(i);
+    const int scalar = DominantScalar(v, num_scalars);
+    if (scalar >= 0) {
+      scalar_flagged[scalar] = true;
+      d.directions.push_back(std::string(unobservable ? "unobservable: " : "weak: ") +
+                             scalars[scalar].name + scalars[scalar].reason +
+                             " (normalised eigenvalue " + Sci(ev) + ")");
+      continue;
+    }
     if (no_rotation && unobservable) continue;
     d.directions.push_back(std::string(unobservable ? "unobservable: " : "weak: ") +
-                           DescribeDirection(kind, d.eigenvectors.col(i), d.dominant_axis) +
+                           DescribeDirection(kind, v, d.dominant_axis, scalars) +
                            " (normalised eigenvalue " + Sci(ev) + ")");
   }
-  if (d.num_unobservable + d.num_weak > 0) d.advice = Advice(kind, d, no_rotation);
+  // Advice for the SE(3) directions only if some of them are weak or unobservable.
+  const int scalar_count =
+      static_cast<int>(std::count(scalar_flagged.begin(), scalar_flagged.end(), true));
+  if (d.num_unobservable + d.num_weak > scalar_count) d.advice = Advice(kind, d, no_rotation);
+  for (int j = 0; j < num_scalars; ++j) {
+    if (!scalar_flagged[j] || scalars[j].advice.empty()) continue;
+    d.advice += (d.advice.empty() ? "" : " ") + scalars[j].advice;
+  }
   return d;
 }
 

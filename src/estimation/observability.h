@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "nuisance_problem.h"
@@ -20,11 +21,25 @@ const char* ModelName(ModelKind kind);
 // rotations between camera a's poses (all pairs up to 200 poses, else consecutive pairs).
 std::vector<Eigen::Vector3d> DataRotations(ModelKind kind, const std::vector<Rigid3>& camera_a);
 
-// Normalises `fisher` (6U x 6U) as documented in ObservabilityDiagnosis, eigen-decomposes it,
-// names the weak and unobservable directions and gives advice.
+// A scalar unknown after the 6U tangent entries of `fisher` (Model C with scale: ln s).
+struct ScalarUnknown {
+  std::string name;  // e.g. "the scale of camera b's odometry"
+  // Its tangent entry times `length` (m) is normalised like a translation, i.e. by the RMS
+  // translation sigma: S = sigma_trans / length (> 0).
+  double length = 1.0;
+  // Said after the name when a direction made mostly of this scalar is unobservable or weak
+  // (": its motions contain no translation ..."), and the advice that fixes it.
+  std::string reason;
+  std::string advice;
+};
+
+// Normalises `fisher` (6U x 6U, plus one row/column per entry of `scalars`) as documented in
+// ObservabilityDiagnosis, eigen-decomposes it, names the weak and unobservable directions and
+// gives advice.
 ObservabilityDiagnosis Diagnose(ModelKind kind, const Eigen::MatrixXd& fisher,
                                 const NuisanceModel& model, const std::vector<int>& active,
                                 const std::vector<Eigen::Vector3d>& rotations,
-                                const EstimatorOptions& options);
+                                const EstimatorOptions& options,
+                                const std::vector<ScalarUnknown>& scalars = {});
 
 }  // namespace rigcal::internal

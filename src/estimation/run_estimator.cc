@@ -123,8 +123,12 @@ void FillEstimate(const EstimatorSetup& setup, const EstimatorOptions& options,
     result->measurement_chi2.push_back(MeasurementChi2(model, k, state));
   }
   result->chi2 = TotalChi2(model, active, state);
-  result->dof = 6 * static_cast<int>(active.size()) - 6 * model.num_unknowns;
+  result->dof = 6 * static_cast<int>(active.size()) - model.tangent_size();
   result->chi2_per_dof = result->dof > 0 ? result->chi2 / result->dof : kNaN;
+  if (setup.diagnose) {
+    result->observability = setup.diagnose(fisher, state, active);
+    return;
+  }
   std::vector<Rigid3> used_a;
   for (int k : active) used_a.push_back(setup.camera_a[k]);
   result->observability =
@@ -133,12 +137,21 @@ void FillEstimate(const EstimatorSetup& setup, const EstimatorOptions& options,
 
 // Covariances from ceres::Covariance (ML) or the inverse Fisher information (closed form
 // only). Returns false if they do not exist (rank deficiency), with a direction added.
-bool FillCovariance(int num_unknowns, NuisanceProblem* problem, const Eigen::MatrixXd& fisher,
-                    EstimationResult* result) {
+// With scalar unknowns the joint covariance goes into *joint.
+bool FillCovariance(const NuisanceModel& model, NuisanceProblem* problem,
+                    const Eigen::MatrixXd& fisher, EstimationResult* result,
+                    Eigen::MatrixXd* joint) {
+  const int num_unknowns = model.num_unknowns;
   std::vector<Matrix6d> covs;
   std::string message;
   Eigen::MatrixXd inverse;
-  if (problem != nullptr) {
+  if (problem != nullptr && model.num_scalars > 0) {
+    if (!problem->JointCovariance(&inverse, &message)) {
+      result->observability.directions.push_back("unobservable: " + message);
+      return false;
+    }
+    for (int u = 0; u < num_unknowns; ++u) covs.push_back(inverse.block<6, 6>(6 * u, 6 * u));
+  } else if (problem != nullptr) {
     if (!problem->Covariance(&covs, &message)) {
       result->observability.directions.push_back("unobservable: " + message);
       return false;
@@ -148,6 +161,7 @@ bool FillCovariance(int num_unknowns, NuisanceProblem* problem, const Eigen::Mat
   } else {
     return false;
   }
+  if (model.num_scalars > 0) *joint = inverse;
   result->cov = covs[0];
   if (num_unknowns > 1) result->cov_w_v = covs[1];
   result->sigma_xi_norm = SigmaTranslationNorm(result->T_a_b, result->cov);
@@ -185,11 +199,16 @@ bool CheckInput(const EstimatorSetup& setup, bool closed_form_ok, EstimationResu
 }  // namespace
 
 EstimationResult RunEstimator(const EstimatorSetup& setup, const NuisanceState& closed_form,
-                              bool closed_form_ok, const EstimatorOptions& options) {
+                              bool closed_form_ok, const EstimatorOptions& options,
+                              RunDetails* details) {
   options.Check();
   const NuisanceModel& model = setup.model;
   EstimationResult result;
   result.termination = "closed form";
+  if (details != nullptr) {
+    details->state = closed_form;
+    details->cov = Eigen::MatrixXd::Constant(model.tangent_size(), model.tangent_size(), kNaN);
+  }
   if (!CheckInput(setup, closed_form_ok, &result)) return result;
 
   std::vector<int> active(model.size());
@@ -209,19 +228,30 @@ EstimationResult RunEstimator(const EstimatorSetup& setup, const NuisanceState& 
       return result;
     }
   } else {
-    for (int k : active) RefineNuisance(model, k, state.unknowns, &state.nuisance[k]);
+    for (int k : active) {
+      RefineNuisance(model, k, state.unknowns, &state.nuisance[k], state.scalars);
+    }
   }
-  for (int k : rejected) RefineNuisance(model, k, state.unknowns, &state.nuisance[k]);
+  for (int k : rejected) {
+    RefineNuisance(model, k, state.unknowns, &state.nuisance[k], state.scalars);
+  }
   result.rejected = rejected;
   const Eigen::MatrixXd fisher = MarginalFisherInformation(model, active, state);
   FillEstimate(setup, options, state, active, fisher, &result);
   result.status = EstimationStatus::kOk;
+  const int dim = model.tangent_size();
+  Eigen::MatrixXd joint_cov = Eigen::MatrixXd::Constant(dim, dim, kNaN);
   if (result.observability.num_unobservable > 0 ||
       (options.compute_covariance &&
-       !FillCovariance(model.num_unknowns, problem.get(), fisher, &result))) {
+       !FillCovariance(model, problem.get(), fisher, &result, &joint_cov))) {
     FlagUnobservable(&result);
+    joint_cov.setConstant(kNaN);
   }
   result.message = Summary(result, setup.kind, setup.measurement_name, model.size());
+  if (details != nullptr) {
+    details->state = state;
+    details->cov = joint_cov;
+  }
   return result;
 }
 

@@ -16,3 +16,5 @@ rigcal_add_test(estimation measurements_test SRCS measurements_test.cc
   DEPS rigcal_estimation_testing)
 rigcal_add_test(estimation correlated_motions_test SRCS correlated_motions_test.cc
   DEPS rigcal_estimation_testing)
+rigcal_add_test(estimation model_c_scale_test SRCS model_c_scale_test.cc
+  DEPS rigcal_estimation_testing)

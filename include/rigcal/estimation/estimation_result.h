@@ -34,8 +34,9 @@ const char* EstimationStatusName(EstimationStatus status);
 // paper's degeneration factor (0.003 at theta = 0.1 rad, 0.29 at 1 rad, 1.2 at 3 rad). Pure
 // translation leaves only noise-level information (~1e-8) along xi.
 struct ObservabilityDiagnosis {
-  // Eigenvalues of F_n, ascending (6, or 12 for Model B), and the matching unit eigenvectors
-  // (columns), in the tangent order above.
+  // Eigenvalues of F_n, ascending (6, or 12 for Model B, 7 for Model C with scale: see
+  // model_ax_xb_scaled.h), and the matching unit eigenvectors (columns), in the tangent order
+  // above.
   Eigen::VectorXd eigenvalues;
   Eigen::MatrixXd eigenvectors;
   // Thresholds applied (from EstimatorOptions): eigenvalue < unobservable_threshold means
