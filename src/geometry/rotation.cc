@@ -100,9 +100,12 @@ std::string FormatAxis(const Eigen::Vector3d& v) {
   int k;
   u.cwiseAbs().maxCoeff(&k);
   if (u(k) < 0.0) u = -u;
+  // Components that print as 0.00 are written as 0.00, never -0.00.
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(u(i)) < 0.005) u(i) = 0.0;
+  }
   char buf[64];
-  // + 0.0 turns -0.00 into 0.00.
-  std::snprintf(buf, sizeof(buf), "[%.2f %.2f %.2f]", u.x() + 0.0, u.y() + 0.0, u.z() + 0.0);
+  std::snprintf(buf, sizeof(buf), "[%.2f %.2f %.2f]", u.x(), u.y(), u.z());
   return buf;
 }
 

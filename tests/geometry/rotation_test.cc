@@ -117,6 +117,13 @@ TEST(Rotation, ChordalMeanRejectsAmbiguousInput) {
                CheckError);
 }
 
+TEST(Rotation, FormatAxisIsSignFreeAndNeverPrintsMinusZero) {
+  EXPECT_EQ(FormatAxis(Eigen::Vector3d(0.0, 0.0, -2.0)), "[0.00 0.00 1.00]");
+  EXPECT_EQ(FormatAxis(Eigen::Vector3d(-0.001, 0.002, 1.0)), "[0.00 0.00 1.00]");
+  EXPECT_EQ(FormatAxis(Eigen::Vector3d(0.001, -0.002, -1.0)), "[0.00 0.00 1.00]");
+  EXPECT_EQ(FormatAxis(Eigen::Vector3d(-0.6, 0.0, 0.8)), "[-0.60 0.00 0.80]");
+}
+
 TEST(Rotation, ProjectToSO3RecoversRotationFromPerturbedMatrix) {
   const Eigen::Matrix3d r = ExpSO3(Eigen::Vector3d(0.1, 0.2, -0.3));
   const Eigen::Matrix3d p = ProjectToSO3(1.7 * r);
