@@ -7,7 +7,7 @@ target_compile_definitions(rigcal_testing PRIVATE RIGCAL_BINARY_DIR="${PROJECT_B
 # first frames), made once per test run into the build tree by the product's
 # own renderer; tests that need them declare FIXTURES_REQUIRED rendered_<set>.
 set(RIGCAL_RENDERED_DIR "${PROJECT_BINARY_DIR}/rendered")
-foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid)
+foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap_board_and_scene)
   add_test(NAME render/full_${set}
     COMMAND rigcal render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
             --out ${RIGCAL_RENDERED_DIR}/${set} --force)

@@ -24,8 +24,10 @@ declare -A frames=(
   [nonoverlap_aprilgrid]=5
   [degenerate_translation]=5
   [fisheye_aprilgrid]=6
+  [nonoverlap_board_and_scene]=4
 )
-for set in stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid degenerate_translation fisheye_aprilgrid; do
+for set in stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid degenerate_translation fisheye_aprilgrid \
+           nonoverlap_board_and_scene; do
   "${render[@]}" "test_images/$set/scene.yaml" --out "test_images/$set" \
     --frames "${frames[$set]}" --threads 2 --force
 done

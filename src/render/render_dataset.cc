@@ -63,7 +63,7 @@ void PrepareOutDir(const std::string& out_dir, int num_cameras, bool overwrite) 
       }
     }
     for (const char* name : {"camchain.yaml", "rig_poses.csv", "boards.csv", "board_to_board.csv",
-                             "cam_board_poses.csv", "corners.csv"}) {
+                             "cam_board_poses.csv", "corners.csv", "planes.csv"}) {
       fs::remove(fs::path(out_dir) / "groundtruth" / name, ec);
     }
   }
@@ -100,6 +100,19 @@ long long WriteGroundTruth(const Scene& scene, const Trajectory& trajectory,
   }
   WriteFileAtomically((gt / "boards.csv").string(), boards_csv);
   WriteFileAtomically((gt / "board_to_board.csv").string(), b2b_csv);
+  if (!scene.planes.empty()) {
+    std::string planes_csv =
+        "# plane_id,w,h,tx,ty,tz,qx,qy,qz,qw  (T_world_plane; textured rectangle [0,w]x[0,h] of "
+        "its "
+        "z = 0, metres)\n";
+    char size[96];
+    for (const ScenePlane& plane : scene.planes) {
+      std::snprintf(size, sizeof(size), "%.17g,%.17g", plane.size.x(), plane.size.y());
+      planes_csv +=
+          std::to_string(plane.id) + "," + size + "," + PoseFields(plane.T_world_plane) + "\n";
+    }
+    WriteFileAtomically((gt / "planes.csv").string(), planes_csv);
+  }
   std::string poses_csv =
       "# timestamp_ns,camera,board_id,num_visible_corners,tx,ty,tz,qx,qy,qz,qw  (T_cam_board)\n";
   std::string corners_csv = "# timestamp_ns,camera,board_id,corner_id,u,v  (pixels, OpenCV convention)\n";
@@ -161,13 +174,12 @@ RenderSummary RenderDataset(const Scene& scene, const RenderOptions& options,
   }
   const int num_frames = trajectory.NumFrames();
   const int num_cameras = static_cast<int>(scene.cameras.size());
-  const int num_boards = static_cast<int>(scene.boards.size());
   int num_threads = options.num_threads > 0 ? options.num_threads
                                             : static_cast<int>(std::thread::hardware_concurrency());
   num_threads = std::max(1, std::min(num_threads, num_frames));
 
-  std::vector<BoardTexture> textures;
-  for (const SceneBoard& b : scene.boards) textures.push_back(MakeBoardTexture(b.board, b.texture));
+  const std::vector<BoardTexture> textures = MakeBoardTextures(scene);
+  const std::vector<BoardTexture> plane_textures = MakePlaneTextures(scene);
   PrepareOutDir(out_dir, num_cameras, options.overwrite);
   std::vector<CameraRayMap> rays;
   for (const Camera& camera : scene.cameras) rays.emplace_back(camera, num_threads);
@@ -180,11 +192,7 @@ RenderSummary RenderDataset(const Scene& scene, const RenderOptions& options,
       num_frames, std::vector<std::vector<CornerTruth>>(num_cameras));
   for (int f = 0; f < num_frames; ++f) {
     for (int c = 0; c < num_cameras; ++c) {
-      const Rigid3 T_cam_world = scene.T_cam_rig[c] * trajectory.T_world_rig[f].Inverse();
-      for (int b = 0; b < num_boards; ++b) {
-        views[f][c].push_back({&scene.boards[b].board, &textures[b],
-                               T_cam_world * scene.boards[b].T_world_board});
-      }
+      views[f][c] = BoardViews(scene, textures, c, trajectory.T_world_rig[f]);
     }
   }
 
@@ -197,12 +205,14 @@ RenderSummary RenderDataset(const Scene& scene, const RenderOptions& options,
       for (int f = next++; f < num_frames; f = next++) {
         for (int c = 0; c < num_cameras; ++c) {
           const Rigid3 T_world_cam = trajectory.T_world_rig[f] * scene.T_cam_rig[c].Inverse();
-          const std::vector<double> radiance =
-              RenderRadiance(rays[c], views[f][c], T_world_cam.RotationMatrix(), background);
+          const std::vector<PlaneView> planes =
+              PlaneViews(scene, plane_textures, c, trajectory.T_world_rig[f]);
+          const std::vector<double> radiance = RenderRadiance(
+              rays[c], views[f][c], planes, T_world_cam.RotationMatrix(), background);
           const GrayImage image =
               ApplyEffects(radiance, scene.cameras[c].width, scene.cameras[c].height, scene.image,
                            MixSeed(scene.seed, 0x6e6fULL, static_cast<uint64_t>(f), static_cast<uint64_t>(c)));
-          corners[f][c] = VisibleCorners(scene.cameras[c], views[f][c]);
+          corners[f][c] = VisibleCorners(scene.cameras[c], views[f][c], planes);
           const fs::path path = fs::path(out_dir) / ("cam" + std::to_string(c)) /
                                 (std::to_string(trajectory.timestamps_ns[f]) + ".png");
           WriteFileAtomically(path.string(), EncodePng(image, options.png_compression));

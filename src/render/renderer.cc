@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "rigcal/render/coverage.h"
@@ -186,30 +187,70 @@ double BackgroundTexture::Radiance(const Eigen::Vector3d& direction_in_world) co
   return std::clamp(value, 0.02, 0.98);
 }
 
+namespace {
+
+// A textured plane (board sheet or scene plane) as seen by one camera.
+struct Surface {
+  const BoardTexture* texture = nullptr;
+  Eigen::Matrix3d R_surface_cam;
+  Eigen::Vector3d center_in_surface;
+  bool back_side = false;  // render texture->back_albedo instead of the texture
+};
+
+std::vector<Surface> MakeSurfaces(const std::vector<BoardView>& boards,
+                                  const std::vector<PlaneView>& planes) {
+  std::vector<Surface> surfaces;
+  for (const BoardView& board : boards) {
+    const Rigid3 T_board_cam = board.T_cam_board.Inverse();
+    surfaces.push_back({board.texture, T_board_cam.RotationMatrix(), T_board_cam.translation,
+                        T_board_cam.translation.z() < 0.0});
+  }
+  for (const PlaneView& plane : planes) {
+    const Rigid3 T_plane_cam = plane.T_cam_plane.Inverse();
+    surfaces.push_back(
+        {plane.texture, T_plane_cam.RotationMatrix(), T_plane_cam.translation, false});
+  }
+  return surfaces;
+}
+
+// Range to the nearest surface along `ray` (+infinity when none).
+double NearestRange(const std::vector<Surface>& surfaces, const Eigen::Vector3d& ray) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Surface& s : surfaces) {
+    double depth = 0.0;
+    const PlaneHit hit = IntersectBoard(s.R_surface_cam, s.center_in_surface, ray, &depth);
+    if (hit.valid && depth < nearest && s.texture->Contains(hit.point.x(), hit.point.y())) {
+      nearest = depth;
+    }
+  }
+  return nearest;
+}
+
+}  // namespace
+
 std::vector<double> RenderRadiance(const CameraRayMap& rays, const std::vector<BoardView>& boards,
                                    const Eigen::Matrix3d& R_world_cam,
                                    const BackgroundTexture& background) {
+  return RenderRadiance(rays, boards, {}, R_world_cam, background);
+}
+
+std::vector<double> RenderRadiance(const CameraRayMap& rays, const std::vector<BoardView>& boards,
+                                   const std::vector<PlaneView>& planes,
+                                   const Eigen::Matrix3d& R_world_cam,
+                                   const BackgroundTexture& background) {
   const int w = rays.camera().width, h = rays.camera().height;
-  const int num_boards = static_cast<int>(boards.size());
-  std::vector<Eigen::Matrix3d> R_board_cam(num_boards);
-  std::vector<Eigen::Vector3d> center_in_board(num_boards);
-  std::vector<bool> back_side(num_boards);
-  for (int k = 0; k < num_boards; ++k) {
-    const Rigid3 T_board_cam = boards[k].T_cam_board.Inverse();
-    R_board_cam[k] = T_board_cam.RotationMatrix();
-    center_in_board[k] = T_board_cam.translation;
-    back_side[k] = center_in_board[k].z() < 0.0;
-  }
-  // Plane hits of one row of pixel corners, per board: rows v (top) and v + 1.
-  std::vector<std::vector<PlaneHit>> top(num_boards, std::vector<PlaneHit>(w + 1)),
-      bottom = top;
+  const std::vector<Surface> surfaces = MakeSurfaces(boards, planes);
+  const int num_surfaces = static_cast<int>(surfaces.size());
+  // Plane hits of one row of pixel corners, per surface: rows v (top) and v + 1.
+  std::vector<std::vector<PlaneHit>> top(num_surfaces, std::vector<PlaneHit>(w + 1)), bottom = top;
   std::vector<uint8_t> top_valid(w + 1), bottom_valid(w + 1);
   auto fill_row = [&](int v, std::vector<std::vector<PlaneHit>>* hits, std::vector<uint8_t>* valid) {
     Eigen::Vector3d ray = Eigen::Vector3d::Zero();
     for (int u = 0; u <= w; ++u) {
       (*valid)[u] = rays.CornerRay(u, v, &ray);
-      for (int k = 0; k < num_boards; ++k) {
-        (*hits)[k][u] = (*valid)[u] ? IntersectBoard(R_board_cam[k], center_in_board[k], ray)
+      for (int k = 0; k < num_surfaces; ++k) {
+        (*hits)[k][u] = (*valid)[u] ? IntersectBoard(surfaces[k].R_surface_cam,
+                                                     surfaces[k].center_in_surface, ray)
                                     : PlaneHit();
       }
     }
@@ -229,24 +270,25 @@ std::vector<double> RenderRadiance(const CameraRayMap& rays, const std::vector<B
         continue;  // outside the model's image (fisheye circle): black
       }
       layers.clear();
-      for (int k = 0; k < num_boards; ++k) {
+      for (int k = 0; k < num_surfaces; ++k) {
+        const Surface& s = surfaces[k];
         double depth = 0.0;
         const PlaneHit center =
-            IntersectBoard(R_board_cam[k], center_in_board[k], center_ray, &depth);
+            IntersectBoard(s.R_surface_cam, s.center_in_surface, center_ray, &depth);
         const PlaneHit& a = top[k][u];
         const PlaneHit& b = top[k][u + 1];
         const PlaneHit& c = bottom[k][u + 1];
         const PlaneHit& d = bottom[k][u];
-        const BoardTexture& texture = *boards[k].texture;
+        const BoardTexture& texture = *s.texture;
         if (a.valid && b.valid && c.valid && d.valid && center.valid) {
           const FootprintIntegral f =
-              IntegrateFootprint(texture, {a.point, b.point, c.point, d.point}, back_side[k]);
+              IntegrateFootprint(texture, {a.point, b.point, c.point, d.point}, s.back_side);
           if (f.covered_area > 0.0) layers.push_back({depth, f.Coverage(), f.MeanAlbedo()});
         } else if (center.valid && texture.Contains(center.point.x(), center.point.y())) {
           // Footprint straddles the plane's horizon: point sample.
           layers.push_back({depth, 1.0,
-                            back_side[k] ? texture.back_albedo
-                                         : texture.AlbedoAt(center.point.x(), center.point.y())});
+                            s.back_side ? texture.back_albedo
+                                        : texture.AlbedoAt(center.point.x(), center.point.y())});
         }
       }
       std::sort(layers.begin(), layers.end(),
@@ -263,6 +305,26 @@ std::vector<double> RenderRadiance(const CameraRayMap& rays, const std::vector<B
     std::swap(top_valid, bottom_valid);
   }
   return radiance;
+}
+
+double SurfaceRange(const std::vector<BoardView>& boards, const std::vector<PlaneView>& planes,
+                    const Eigen::Vector3d& ray_in_cam) {
+  return NearestRange(MakeSurfaces(boards, planes), ray_in_cam);
+}
+
+std::vector<double> RenderRange(const CameraRayMap& rays, const std::vector<BoardView>& boards,
+                                const std::vector<PlaneView>& planes) {
+  const int w = rays.camera().width, h = rays.camera().height;
+  const std::vector<Surface> surfaces = MakeSurfaces(boards, planes);
+  std::vector<double> range(static_cast<size_t>(w) * h, std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d ray;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      if (rays.CenterRay(u, v, &ray))
+        range[static_cast<size_t>(v) * w + u] = NearestRange(surfaces, ray);
+    }
+  }
+  return range;
 }
 
 void ImageEffects::Check() const {
@@ -307,10 +369,21 @@ GrayImage ApplyEffects(const std::vector<double>& radiance, int width, int heigh
 
 std::vector<CornerTruth> VisibleCorners(const Camera& camera, const std::vector<BoardView>& boards,
                                         double border_px) {
+  return VisibleCorners(camera, boards, std::vector<PlaneView>(), border_px);
+}
+
+std::vector<CornerTruth> VisibleCorners(const Camera& camera, const std::vector<BoardView>& boards,
+                                        const std::vector<PlaneView>& planes, double border_px) {
   std::vector<CornerTruth> corners;
   for (size_t k = 0; k < boards.size(); ++k) {
     const Rigid3& T_cam_board = boards[k].T_cam_board;
     if (T_cam_board.Inverse().translation.z() <= 0.0) continue;  // back side or edge-on
+    // Every other board sheet and every scene plane can hide this board's corners.
+    std::vector<BoardView> others;
+    for (size_t j = 0; j < boards.size(); ++j) {
+      if (j != k) others.push_back(boards[j]);
+    }
+    const std::vector<Surface> occluders = MakeSurfaces(others, planes);
     for (const auto& [corner_id, point] : boards[k].board->corners()) {
       const Eigen::Vector3d p_cam = T_cam_board * point;
       Eigen::Vector2d pixel;
@@ -322,17 +395,9 @@ std::vector<CornerTruth> VisibleCorners(const Camera& camera, const std::vector<
       Eigen::Vector3d ray = Eigen::Vector3d::Zero();
       const double range = p_cam.norm();
       if (!camera.Unproject(pixel, &ray) || (ray - p_cam / range).norm() > 1e-6) continue;
-      bool hidden = false;
-      for (size_t j = 0; j < boards.size() && !hidden; ++j) {
-        if (j == k) continue;
-        const Rigid3 T_board_cam = boards[j].T_cam_board.Inverse();
-        double depth = 0.0;
-        const PlaneHit hit =
-            IntersectBoard(T_board_cam.RotationMatrix(), T_board_cam.translation, ray, &depth);
-        hidden = hit.valid && depth < range &&
-                 boards[j].texture->Contains(hit.point.x(), hit.point.y());
+      if (!(NearestRange(occluders, ray) < range)) {
+        corners.push_back({boards[k].board->id(), corner_id, pixel});
       }
-      if (!hidden) corners.push_back({boards[k].board->id(), corner_id, pixel});
     }
   }
   return corners;

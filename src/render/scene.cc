@@ -99,6 +99,23 @@ class MapReader {
     }
     return values;
   }
+  // A list of integers (any length); empty when the key is absent.
+  std::vector<int> IntList(const std::string& key) const {
+    if (!Has(key)) return {};
+    const YAML::Node node = Get(key);
+    if (!node.IsSequence())
+      throw InputError(source_, Field(key), "expected a list of integers" + LineOf(node));
+    std::vector<int> values;
+    for (size_t i = 0; i < node.size(); ++i) {
+      const std::string field = Field(key) + "[" + std::to_string(i) + "]";
+      const double value = ToDouble(node[i], field);
+      if (value != std::floor(value) || std::abs(value) > 1e9) {
+        throw InputError(source_, field, "is '" + node[i].Scalar() + "'; expected an integer");
+      }
+      values.push_back(static_cast<int>(value));
+    }
+    return values;
+  }
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
     if (!Has(key)) return fallback;
     const std::vector<double> v = List(key, 3);
@@ -216,6 +233,9 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
     }
     if (by_id.count(id)) throw InputError(source, field + ".id", "board " + std::to_string(id) + " given twice");
     SceneBoard sb{*board, {}, ReadPose(entry.Get("T_world_board"), source, field + ".T_world_board")};
+    if (board->IsAprilGrid() && board->aprilgrid().tag_border_bits == 1) {
+      sb.texture.flavour = BoardFlavour::kAprilTag;  // the target's 1-bit border
+    }
     if (entry.Has("flavour")) {
       const std::string flavour = entry.String("flavour");
       if (flavour == "kalibr") {
@@ -228,6 +248,17 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
       }
       if (!board->IsAprilGrid()) {
         throw InputError(source, field + ".flavour", "applies to AprilGrids only");
+      }
+      if (flavour == "kalibr" && board->aprilgrid().tag_border_bits == 1) {
+        throw InputError(source, field + ".flavour",
+                         "is kalibr (2-bit tag border) but the target's tagBorderBits is 1; use "
+                         "apriltag");
+      }
+      if (flavour == "apriltag" && board->aprilgrid().tag_border_bits != 1) {
+        // The dataset's target.yaml must describe the printed 1-bit border.
+        AprilGridParams params = board->aprilgrid();
+        params.tag_border_bits = 1;
+        sb.board = MakeAprilGrid(params, board->id());
       }
     }
     sb.texture.margin = entry.Double("margin", -1.0);
@@ -244,6 +275,97 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
     }
     scene->boards.push_back(it->second);
   }
+  std::vector<Board> printed;  // the target as rendered (tagBorderBits from the flavour)
+  for (const SceneBoard& sb : scene->boards) printed.push_back(sb.board);
+  scene->targets = TargetSet(printed);
+}
+
+void ReadPlanes(const MapReader& top, const std::string& source, Scene* scene) {
+  if (!top.Has("planes")) return;
+  const YAML::Node planes = top.Get("planes");
+  if (!planes.IsSequence()) {
+    throw InputError(source, "planes", "expected a list of planes" + LineOf(planes));
+  }
+  std::set<int> ids;
+  for (size_t i = 0; i < planes.size(); ++i) {
+    const std::string field = "planes[" + std::to_string(i) + "]";
+    MapReader entry(planes[i], source, field, {"id", "T_world_plane", "size", "texture"});
+    ScenePlane plane;
+    const int64_t id = entry.Int("id", 0, true);
+    if (id < 0 || id > 1000000)
+      throw InputError(source, field + ".id", "expected an integer 0..1000000");
+    plane.id = static_cast<int>(id);
+    if (!ids.insert(plane.id).second) {
+      throw InputError(source, field + ".id", "plane " + std::to_string(id) + " given twice");
+    }
+    plane.T_world_plane = ReadPose(entry.Get("T_world_plane"), source, field + ".T_world_plane");
+    const std::vector<double> size = entry.List("size", 2);
+    for (int k = 0; k < 2; ++k) {
+      if (!(size[k] > 0.0 && size[k] <= 1000.0)) {
+        throw InputError(
+            source, field + ".size[" + std::to_string(k) + "]",
+            "is " + std::to_string(size[k]) + "; expected a length in (0, 1000] metres");
+      }
+    }
+    plane.size = Eigen::Vector2d(size[0], size[1]);
+    plane.texture.seed = MixSeed(scene->seed, 0x706c616eULL, static_cast<uint64_t>(plane.id));
+    if (entry.Has("texture")) {
+      MapReader texture(entry.Get("texture"), source, field + ".texture",
+                        {"seed", "cell_size", "levels", "split_probability"});
+      PlaneTextureOptions& t = plane.texture;
+      if (texture.Has("seed")) {
+        const int64_t seed = texture.Int("seed", 0);
+        if (seed < 0) throw InputError(source, field + ".texture.seed", "expected an integer >= 0");
+        t.seed = static_cast<uint64_t>(seed);
+      }
+      t.cell_size = texture.Double("cell_size", t.cell_size);
+      t.levels = static_cast<int>(std::clamp<int64_t>(texture.Int("levels", t.levels), -1, 1000));
+      t.split_probability = texture.Double("split_probability", t.split_probability);
+    }
+    scene->planes.push_back(plane);
+  }
+}
+
+BoardVisibility ReadVisibility(const MapReader& t, const BoardVisibility& defaults) {
+  BoardVisibility v = defaults;
+  v.min_visible_fraction = t.Double("min_visible_fraction", v.min_visible_fraction);
+  v.board_cameras = t.IntList("board_cameras");
+  v.boardless_cameras = t.IntList("boardless_cameras");
+  return v;
+}
+
+void ReadSmooth(const YAML::Node& node, const std::string& source, Scene* scene) {
+  MapReader t(node, source, "trajectory",
+              {"type", "num_frames", "start_time_ns", "frame_period_ns", "T_world_rig", "pivot",
+               "rotation_amplitude", "rotation_period", "translation_amplitude",
+               "translation_period", "rotation_step", "min_visible_fraction", "board_cameras",
+               "boardless_cameras", "max_attempts"});
+  SmoothOptions& s = scene->smooth;
+  scene->trajectory_type = TrajectoryType::kSmooth;
+  s.num_frames =
+      static_cast<int>(std::clamp<int64_t>(t.Int("num_frames", s.num_frames, true), -1, 1000000));
+  s.start_time_ns = t.Int("start_time_ns", s.start_time_ns);
+  s.frame_period_ns = t.Int("frame_period_ns", s.frame_period_ns);
+  if (t.Has("T_world_rig"))
+    s.T_world_rig = ReadPose(t.Get("T_world_rig"), source, "trajectory.T_world_rig");
+  s.pivot = t.Vector3("pivot", s.T_world_rig.translation);
+  s.rotation_amplitude = t.Vector3("rotation_amplitude", s.rotation_amplitude);
+  s.rotation_period = t.Vector3("rotation_period", s.rotation_period);
+  s.translation_amplitude = t.Vector3("translation_amplitude", s.translation_amplitude);
+  s.translation_period = t.Vector3("translation_period", s.translation_period);
+  if (t.Has("rotation_step")) {
+    const std::vector<double> step = t.List("rotation_step", 2);
+    s.min_rotation_step = step[0];
+    s.max_rotation_step = step[1];
+  }
+  s.visibility = ReadVisibility(t, s.visibility);
+  s.max_attempts =
+      static_cast<int>(std::clamp<int64_t>(t.Int("max_attempts", s.max_attempts), -1, 1000000));
+  WithContext(source, "", [&] {
+    s.Check();
+    s.visibility.Check(static_cast<int>(scene->cameras.size()));
+    return 0;
+  });
 }
 
 void ReadTrajectory(const MapReader& top, const std::string& source, const std::string& base_dir,
@@ -259,13 +381,19 @@ void ReadTrajectory(const MapReader& top, const std::string& source, const std::
     scene->listed = ReadPosesCsv(Resolve(base_dir, t.String("poses")));
     return;
   }
-  if (type != "sweep") {
-    throw InputError(source, "trajectory.type", "is '" + type + "'; expected listed or sweep");
+  if (type == "smooth") {
+    ReadSmooth(node, source, scene);
+    return;
   }
-  MapReader t(node, source, "trajectory",
-              {"type", "num_frames", "start_time_ns", "frame_period_ns", "T_world_rig", "pivot",
-               "max_tilt", "max_roll", "translation_jitter", "rotation_step",
-               "min_visible_fraction", "max_attempts_per_frame"});
+  if (type != "sweep") {
+    throw InputError(source, "trajectory.type",
+                     "is '" + type + "'; expected listed, sweep or smooth");
+  }
+  MapReader t(
+      node, source, "trajectory",
+      {"type", "num_frames", "start_time_ns", "frame_period_ns", "T_world_rig", "pivot", "max_tilt",
+       "max_roll", "translation_jitter", "rotation_step", "min_visible_fraction", "board_cameras",
+       "boardless_cameras", "max_attempts_per_frame"});
   SweepOptions& s = scene->sweep;
   scene->trajectory_type = TrajectoryType::kSweep;
   s.num_frames = static_cast<int>(t.Int("num_frames", s.num_frames, true));
@@ -281,10 +409,14 @@ void ReadTrajectory(const MapReader& top, const std::string& source, const std::
     s.min_rotation_step = step[0];
     s.max_rotation_step = step[1];
   }
-  s.min_visible_fraction = t.Double("min_visible_fraction", s.min_visible_fraction);
+  s.visibility = ReadVisibility(t, s.visibility);
   s.max_attempts_per_frame =
       static_cast<int>(t.Int("max_attempts_per_frame", s.max_attempts_per_frame));
-  WithContext(source, "", [&] { s.Check(); return 0; });
+  WithContext(source, "", [&] {
+    s.Check();
+    s.visibility.Check(static_cast<int>(scene->cameras.size()));
+    return 0;
+  });
 }
 
 void ReadImage(const MapReader& top, const std::string& source, Scene* scene) {
@@ -311,7 +443,8 @@ Scene ParseSceneYaml(const std::string& yaml_text, const std::string& source_nam
                                           ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root || root.IsNull()) throw InputError(source_name, "", "the scene file is empty");
-  MapReader top(root, source_name, "", {"seed", "camchain", "target", "boards", "trajectory", "image"});
+  MapReader top(root, source_name, "",
+                {"seed", "camchain", "target", "boards", "planes", "trajectory", "image"});
   Scene scene;
   scene.source = source_name;
   const int64_t seed = top.Int("seed", 1);
@@ -319,6 +452,7 @@ Scene ParseSceneYaml(const std::string& yaml_text, const std::string& source_nam
   scene.seed = static_cast<uint64_t>(seed);
   ReadCameras(top, source_name, base_dir, &scene);
   ReadTargets(top, source_name, base_dir, &scene);
+  ReadPlanes(top, source_name, &scene);
   ReadTrajectory(top, source_name, base_dir, &scene);
   ReadImage(top, source_name, &scene);
   for (size_t i = 0; i < scene.boards.size(); ++i) {
@@ -327,7 +461,56 @@ Scene ParseSceneYaml(const std::string& yaml_text, const std::string& source_nam
       return 0;
     });
   }
+  for (size_t i = 0; i < scene.planes.size(); ++i) {
+    const ScenePlane& plane = scene.planes[i];
+    const std::string field = "planes[" + std::to_string(i) + "]";
+    try {
+      MakePlaneTexture(plane.size.x(), plane.size.y(), plane.texture);
+    } catch (const InputError& e) {
+      throw InputError(source_name, field + (e.field() == "size" ? "." : ".texture.") + e.field(),
+                       e.problem());
+    }
+  }
   return scene;
+}
+
+std::vector<BoardTexture> MakeBoardTextures(const Scene& scene) {
+  std::vector<BoardTexture> textures;
+  for (const SceneBoard& b : scene.boards) textures.push_back(MakeBoardTexture(b.board, b.texture));
+  return textures;
+}
+
+std::vector<BoardTexture> MakePlaneTextures(const Scene& scene) {
+  std::vector<BoardTexture> textures;
+  for (const ScenePlane& p : scene.planes) {
+    textures.push_back(MakePlaneTexture(p.size.x(), p.size.y(), p.texture));
+  }
+  return textures;
+}
+
+std::vector<BoardView> BoardViews(const Scene& scene,
+                                  const std::vector<BoardTexture>& board_textures, int camera,
+                                  const Rigid3& T_world_rig) {
+  RIGCAL_CHECK_EQ(board_textures.size(), scene.boards.size());
+  const Rigid3 T_cam_world = scene.T_cam_rig[camera] * T_world_rig.Inverse();
+  std::vector<BoardView> views;
+  for (size_t b = 0; b < scene.boards.size(); ++b) {
+    views.push_back(
+        {&scene.boards[b].board, &board_textures[b], T_cam_world * scene.boards[b].T_world_board});
+  }
+  return views;
+}
+
+std::vector<PlaneView> PlaneViews(const Scene& scene,
+                                  const std::vector<BoardTexture>& plane_textures, int camera,
+                                  const Rigid3& T_world_rig) {
+  RIGCAL_CHECK_EQ(plane_textures.size(), scene.planes.size());
+  const Rigid3 T_cam_world = scene.T_cam_rig[camera] * T_world_rig.Inverse();
+  std::vector<PlaneView> views;
+  for (size_t p = 0; p < scene.planes.size(); ++p) {
+    views.push_back({&plane_textures[p], T_cam_world * scene.planes[p].T_world_plane});
+  }
+  return views;
 }
 
 Scene ReadSceneYaml(const std::string& path) {

@@ -1,5 +1,6 @@
 #include "rigcal/render/trajectory.h"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -31,27 +32,128 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-// Fraction of `board`'s corners each camera sees, maximised over boards,
-// minimised over cameras.
-double WorstCameraVisibility(const Scene& scene, const std::vector<BoardTexture>& textures,
-                             const Rigid3& T_world_rig) {
-  double worst = 1.0;
-  for (size_t c = 0; c < scene.cameras.size(); ++c) {
-    const Rigid3 T_cam_world = scene.T_cam_rig[c] * T_world_rig.Inverse();
-    std::vector<BoardView> views;
-    for (size_t b = 0; b < scene.boards.size(); ++b) {
-      views.push_back({&scene.boards[b].board, &textures[b], T_cam_world * scene.boards[b].T_world_board});
+// Empty when `visibility` holds at rig pose T_world_rig; else what breaks it
+// (boardless cameras checked first, then board cameras, each in list order).
+std::string VisibilityViolation(const Scene& scene, const BoardVisibility& visibility,
+                                const std::vector<BoardTexture>& board_textures,
+                                const std::vector<BoardTexture>& plane_textures,
+                                const Rigid3& T_world_rig) {
+  const int num_cameras = static_cast<int>(scene.cameras.size());
+  for (int c : visibility.boardless_cameras) {
+    const std::vector<BoardView> views = BoardViews(scene, board_textures, c, T_world_rig);
+    const std::vector<PlaneView> planes = PlaneViews(scene, plane_textures, c, T_world_rig);
+    const std::vector<CornerTruth> corners = VisibleCorners(scene.cameras[c], views, planes, 0.0);
+    if (!corners.empty()) {
+      return "cam" + std::to_string(c) + " (boardless_cameras) sees " +
+             std::to_string(corners.size()) + " corners of board " +
+             std::to_string(corners.front().board_id);
     }
-    const std::vector<CornerTruth> corners = VisibleCorners(scene.cameras[c], views, 2.0);
+  }
+  for (int c : visibility.BoardCameras(num_cameras)) {
+    const std::vector<BoardView> views = BoardViews(scene, board_textures, c, T_world_rig);
+    const std::vector<PlaneView> planes = PlaneViews(scene, plane_textures, c, T_world_rig);
+    const std::vector<CornerTruth> corners = VisibleCorners(scene.cameras[c], views, planes, 2.0);
     double best = 0.0;
     for (size_t b = 0; b < scene.boards.size(); ++b) {
       int count = 0;
       for (const CornerTruth& corner : corners) count += corner.board_id == scene.boards[b].board.id();
       best = std::max(best, static_cast<double>(count) / scene.boards[b].board.NumCorners());
     }
-    worst = std::min(worst, best);
+    if (best < visibility.min_visible_fraction) {
+      char buffer[160];
+      std::snprintf(buffer, sizeof(buffer),
+                    "cam%d sees at most %.1f%% of a board's corners (min_visible_fraction %.1f%%)",
+                    c, 100.0 * best, 100.0 * visibility.min_visible_fraction);
+      return buffer;
+    }
   }
-  return worst;
+  return "";
+}
+
+// Checks the amplitudes and periods of a smooth trajectory's three axes.
+void CheckAxes(const Eigen::Vector3d& amplitude, const Eigen::Vector3d& period,
+               double max_amplitude, const std::string& amplitude_key,
+               const std::string& period_key, const std::string& amplitude_range) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(amplitude[i] >= 0.0 && amplitude[i] <= max_amplitude)) {
+      throw InputError("", "trajectory." + amplitude_key + "[" + std::to_string(i) + "]",
+                       "is " + std::to_string(amplitude[i]) + "; expected " + amplitude_range);
+    }
+    if (!(period[i] >= 2.0 && period[i] <= 1e9)) {
+      throw InputError("", "trajectory." + period_key + "[" + std::to_string(i) + "]",
+                       "is " + std::to_string(period[i]) + "; expected a period >= 2 frames");
+    }
+  }
+}
+
+void CheckRotationStep(double min_step, double max_step) {
+  if (!(min_step >= 0.0 && min_step <= max_step && max_step <= kPi)) {
+    if (min_step != 0.0 || max_step != 0.0) {
+      throw InputError("", "trajectory.rotation_step",
+                       "expected [min, max] with 0 <= min <= max <= pi radians");
+    }
+  }
+}
+
+// s(A, P, k) of SmoothOptions, for one axis.
+double SmoothComponent(double amplitude, double period, double phase1, double phase2, int k) {
+  static const double kGolden = 0.5 * (std::sqrt(5.0) - 1.0);
+  return amplitude * (0.7 * std::sin(2.0 * kPi * k / period + phase1) +
+                      0.3 * std::sin(2.0 * kPi * k / (kGolden * period) + phase2));
+}
+
+Trajectory MakeSmooth(const Scene& scene) {
+  const SmoothOptions& s = scene.smooth;
+  const std::vector<BoardTexture> board_textures = MakeBoardTextures(scene);
+  const std::vector<BoardTexture> plane_textures = MakePlaneTextures(scene);
+  const Eigen::Matrix3d R_nom = s.T_world_rig.RotationMatrix();
+  const Eigen::Vector3d p_nom = s.T_world_rig.translation;
+  std::string violation;
+  for (int attempt = 0; attempt < s.max_attempts; ++attempt) {
+    Random rng(MixSeed(scene.seed, 0x736dULL, static_cast<uint64_t>(attempt)));
+    double phases[12];
+    for (double& phase : phases) phase = 2.0 * kPi * rng.Uniform();
+    Trajectory trajectory;
+    violation.clear();
+    for (int k = 0; k < s.num_frames && violation.empty(); ++k) {
+      Eigen::Vector3d r, t;
+      for (int i = 0; i < 3; ++i) {
+        r[i] = SmoothComponent(s.rotation_amplitude[i], s.rotation_period[i], phases[i],
+                               phases[6 + i], k);
+        t[i] = SmoothComponent(s.translation_amplitude[i], s.translation_period[i], phases[3 + i],
+                               phases[9 + i], k);
+      }
+      const Eigen::Matrix3d R_off = ExpSO3(r);
+      const Rigid3 T_world_rig(
+          R_nom * R_off,
+          s.pivot + R_nom * R_off * R_nom.transpose() * (p_nom - s.pivot) + R_nom * t);
+      const std::string where = "frame " + std::to_string(k) + ": ";
+      if (k > 0 && s.HasRotationStep()) {
+        const double step = RotationDistance(trajectory.T_world_rig.back(), T_world_rig);
+        if (step < s.min_rotation_step || step > s.max_rotation_step) {
+          char buffer[160];
+          std::snprintf(
+              buffer, sizeof(buffer),
+              "rotation step %.4f rad from frame %d is outside rotation_step [%.4f, %.4f]", step,
+              k - 1, s.min_rotation_step, s.max_rotation_step);
+          violation = where + buffer;
+          break;
+        }
+      }
+      const std::string problem =
+          VisibilityViolation(scene, s.visibility, board_textures, plane_textures, T_world_rig);
+      if (!problem.empty()) violation = where + problem;
+      trajectory.timestamps_ns.push_back(s.start_time_ns + k * s.frame_period_ns);
+      trajectory.T_world_rig.push_back(T_world_rig);
+    }
+    if (violation.empty()) return trajectory;
+  }
+  throw InputError(
+      scene.source, "trajectory",
+      "no smooth trajectory meets the constraints in " + std::to_string(s.max_attempts) +
+          " attempts (phases drawn from the seed); the last one fails at " + violation +
+          "; lower the amplitudes, widen rotation_step, lower min_visible_fraction or "
+          "raise max_attempts");
 }
 
 }  // namespace
@@ -69,16 +171,68 @@ void SweepOptions::Check() const {
     fail("translation_jitter", "expected three half-ranges >= 0 metres");
   }
   if (!pivot.allFinite()) fail("pivot", "expected a finite point");
-  if (!(min_rotation_step >= 0.0 && min_rotation_step <= max_rotation_step &&
-        max_rotation_step <= kPi)) {
-    if (min_rotation_step != 0.0 || max_rotation_step != 0.0) {
-      fail("rotation_step", "expected [min, max] with 0 <= min <= max <= pi radians");
+  CheckRotationStep(min_rotation_step, max_rotation_step);
+  visibility.Check(-1);
+  if (max_attempts_per_frame < 1) fail("max_attempts_per_frame", "expected >= 1");
+}
+
+void SmoothOptions::Check() const {
+  auto fail = [](const std::string& field, const std::string& problem) {
+    throw InputError("", "trajectory." + field, problem);
+  };
+  if (num_frames < 1 || num_frames > 100000) fail("num_frames", "expected 1..100000 frames");
+  if (start_time_ns < 0) fail("start_time_ns", "expected a timestamp >= 0");
+  if (frame_period_ns <= 0) fail("frame_period_ns", "expected a period > 0 ns");
+  if (!pivot.allFinite()) fail("pivot", "expected a finite point");
+  CheckAxes(rotation_amplitude, rotation_period, 0.5 * kPi, "rotation_amplitude", "rotation_period",
+            "0..pi/2 radians");
+  CheckAxes(translation_amplitude, translation_period, 1000.0, "translation_amplitude",
+            "translation_period", "0..1000 metres");
+  CheckRotationStep(min_rotation_step, max_rotation_step);
+  visibility.Check(-1);
+  if (max_attempts < 1 || max_attempts > 100000) fail("max_attempts", "expected 1..100000");
+}
+
+void BoardVisibility::Check(int num_cameras) const {
+  if (!(min_visible_fraction > 0.0 && min_visible_fraction <= 1.0)) {
+    throw InputError("", "trajectory.min_visible_fraction", "expected a fraction in (0, 1]");
+  }
+  auto check_list = [&](const std::vector<int>& list, const std::string& key) {
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string field = "trajectory." + key + "[" + std::to_string(i) + "]";
+      if (list[i] < 0 || (num_cameras >= 0 && list[i] >= num_cameras)) {
+        throw InputError(
+            "", field,
+            "is " + std::to_string(list[i]) + "; expected a camera index 0.." +
+                (num_cameras >= 0 ? std::to_string(num_cameras - 1) : std::string("n-1")));
+      }
+      if (std::find(list.begin(), list.begin() + i, list[i]) != list.begin() + i) {
+        throw InputError("", field, "camera " + std::to_string(list[i]) + " is listed twice");
+      }
+    }
+  };
+  check_list(board_cameras, "board_cameras");
+  check_list(boardless_cameras, "boardless_cameras");
+  for (size_t i = 0; i < boardless_cameras.size(); ++i) {
+    if (std::find(board_cameras.begin(), board_cameras.end(), boardless_cameras[i]) !=
+        board_cameras.end()) {
+      throw InputError(
+          "", "trajectory.boardless_cameras[" + std::to_string(i) + "]",
+          "camera " + std::to_string(boardless_cameras[i]) + " is also in board_cameras");
     }
   }
-  if (!(min_visible_fraction > 0.0 && min_visible_fraction <= 1.0)) {
-    fail("min_visible_fraction", "expected a fraction in (0, 1]");
+}
+
+std::vector<int> BoardVisibility::BoardCameras(int num_cameras) const {
+  if (!board_cameras.empty()) return board_cameras;
+  std::vector<int> cameras;
+  for (int c = 0; c < num_cameras; ++c) {
+    if (std::find(boardless_cameras.begin(), boardless_cameras.end(), c) ==
+        boardless_cameras.end()) {
+      cameras.push_back(c);
+    }
   }
-  if (max_attempts_per_frame < 1) fail("max_attempts_per_frame", "expected >= 1");
+  return cameras;
 }
 
 Trajectory ParsePosesCsv(const std::string& text, const std::string& source) {
@@ -144,9 +298,10 @@ std::string PosesCsvToString(const Trajectory& trajectory) {
 
 Trajectory MakeTrajectory(const Scene& scene) {
   if (scene.trajectory_type == TrajectoryType::kListed) return scene.listed;
+  if (scene.trajectory_type == TrajectoryType::kSmooth) return MakeSmooth(scene);
   const SweepOptions& s = scene.sweep;
-  std::vector<BoardTexture> textures;
-  for (const SceneBoard& b : scene.boards) textures.push_back(MakeBoardTexture(b.board, b.texture));
+  const std::vector<BoardTexture> textures = MakeBoardTextures(scene);
+  const std::vector<BoardTexture> plane_textures = MakePlaneTextures(scene);
   Random rng(MixSeed(scene.seed, 0x7261ULL));
   const Eigen::Matrix3d R_nom = s.T_world_rig.RotationMatrix();
   const Eigen::Vector3d p_nom = s.T_world_rig.translation;
@@ -169,7 +324,10 @@ Trajectory MakeTrajectory(const Scene& scene) {
         const double step = RotationDistance(trajectory.T_world_rig.back(), T_world_rig);
         if (step < s.min_rotation_step || step > s.max_rotation_step) continue;
       }
-      if (WorstCameraVisibility(scene, textures, T_world_rig) < s.min_visible_fraction) continue;
+      if (!VisibilityViolation(scene, s.visibility, textures, plane_textures, T_world_rig)
+               .empty()) {
+        continue;
+      }
       trajectory.timestamps_ns.push_back(s.start_time_ns + k * s.frame_period_ns);
       trajectory.T_world_rig.push_back(T_world_rig);
       found = true;
@@ -178,8 +336,8 @@ Trajectory MakeTrajectory(const Scene& scene) {
       throw InputError(scene.source, "trajectory",
                        "no pose for frame " + std::to_string(k) + " passes the constraints after " +
                            std::to_string(s.max_attempts_per_frame) +
-                           " attempts; widen max_tilt/max_roll/rotation_step or lower "
-                           "min_visible_fraction");
+                           " attempts; widen max_tilt/max_roll/rotation_step, lower "
+                           "min_visible_fraction or revise board_cameras/boardless_cameras");
     }
   }
   return trajectory;

@@ -7,3 +7,5 @@ rigcal_add_test(render renderer_test SRCS renderer_test.cc
 rigcal_add_test(render scene_test SRCS scene_test.cc DEPS rigcal_render)
 rigcal_add_test(render test_images_test SRCS test_images_test.cc DEPS rigcal_render)
 
+rigcal_add_test(render plane_test SRCS plane_test.cc
+  DEPS rigcal_render opencv_core opencv_imgcodecs opencv_imgproc opencv_video)

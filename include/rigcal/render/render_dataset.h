@@ -1,7 +1,7 @@
 // Renders a scene into a dataset folder (CONVENTIONS.md layout) with its
 // ground truth:
 //
-//   OUT/target.yaml                     the scene's boards
+//   OUT/target.yaml                     the scene's boards (tagBorderBits: 1 for apriltag flavour)
 //   OUT/camN/<timestamp_ns>.png         8-bit grayscale, one per frame and camera
 //   OUT/groundtruth/camchain.yaml       the true camera chain (Kalibr format)
 //   OUT/groundtruth/rig_poses.csv       T_world_rig per frame (trajectory.h format)
@@ -14,6 +14,9 @@
 //   OUT/groundtruth/corners.csv         timestamp_ns,camera,board_id,corner_id,u,v: every
 //                                       visible corner (VisibleCorners) of every image,
 //                                       true pixel position, OpenCV convention
+//   OUT/groundtruth/planes.csv          plane_id,w,h,tx,ty,tz,qx,qy,qz,qw: T_world_plane and
+//                                       the size of the textured rectangle [0,w]x[0,h] of
+//                                       the plane's z = 0 (only when the scene has planes)
 // Translations in metres, unit quaternions (x y z w), 17 significant digits.
 // Every file is written atomically. Frames are rendered in parallel; the
 // output is bit-identical for any thread count.

@@ -1,7 +1,10 @@
 // Inverse-mapping renderer: for every output pixel, the rays through its four
-// corners are intersected with each board plane and the board's printed
-// texture is integrated exactly over the footprint (coverage.h); what no board
-// covers shows a procedural background seen along the pixel-centre ray. Image
+// corners are intersected with each board plane and each scene plane
+// (plane_texture.h), and the printed texture is integrated exactly over the
+// footprint (coverage.h); surfaces are composited front to back by their
+// depth along the pixel-centre ray (the nearest surface wins; a partly
+// covered pixel mixes by coverage), and what no surface covers shows a
+// procedural background at infinity seen along the pixel-centre ray. Image
 // effects (vignetting, Gaussian blur, exposure, additive noise) follow, then
 // 8-bit quantisation. Every step is deterministic: the same inputs and seed
 // give bit-identical pixels whatever the thread count.
@@ -64,12 +67,38 @@ struct BoardView {
   Rigid3 T_cam_board;  // maps board points into the camera frame
 };
 
+// One textured scene plane in front of a camera: `texture` covers its
+// rectangle [0, w] x [0, h] of the plane z = 0 (MakePlaneTexture) and shows
+// on both sides (mirrored from behind).
+struct PlaneView {
+  const BoardTexture* texture = nullptr;
+  Rigid3 T_cam_plane;  // maps plane points into the camera frame
+};
+
 // Linear radiance image, row-major, width * height values in [0, 1].
 // `R_world_cam` orients the background. Uses one thread (frames are the
-// unit of parallelism).
+// unit of parallelism). Without planes the pixels are exactly those of the
+// boards-only overload.
+std::vector<double> RenderRadiance(const CameraRayMap& rays, const std::vector<BoardView>& boards,
+                                   const std::vector<PlaneView>& planes,
+                                   const Eigen::Matrix3d& R_world_cam,
+                                   const BackgroundTexture& background);
 std::vector<double> RenderRadiance(const CameraRayMap& rays, const std::vector<BoardView>& boards,
                                    const Eigen::Matrix3d& R_world_cam,
                                    const BackgroundTexture& background);
+
+// Distance (metres) from the camera centre along the unit ray `ray_in_cam`
+// to the nearest board sheet (either side) or scene plane it meets;
+// +infinity when it meets none.
+double SurfaceRange(const std::vector<BoardView>& boards, const std::vector<PlaneView>& planes,
+                    const Eigen::Vector3d& ray_in_cam);
+
+// Ground-truth range image, row-major: the distance (metres, from the camera
+// centre along the unit pixel-centre ray) to the nearest board sheet (either
+// side) or scene plane; +infinity where the ray meets only the background,
+// NaN where the model cannot unproject the pixel centre.
+std::vector<double> RenderRange(const CameraRayMap& rays, const std::vector<BoardView>& boards,
+                                const std::vector<PlaneView>& planes);
 
 struct ImageEffects {
   double blur_sigma = 0.0;   // Gaussian blur standard deviation, pixels, >= 0 (0: none)
@@ -106,7 +135,10 @@ struct CornerTruth {
 // printed side of their board (camera centre at board z > 0), projecting into
 // the image at least `border_px` inside its edges, where the unprojected
 // pixel gives back the corner's ray (no radtan fold), and not hidden behind
-// another board's sheet. Pixel = camera.Project(T_cam_board * point).
+// another board's sheet or a scene plane. Pixel = camera.Project(T_cam_board * point).
+std::vector<CornerTruth> VisibleCorners(const Camera& camera, const std::vector<BoardView>& boards,
+                                        const std::vector<PlaneView>& planes,
+                                        double border_px = 0.0);
 std::vector<CornerTruth> VisibleCorners(const Camera& camera, const std::vector<BoardView>& boards,
                                         double border_px = 0.0);
 
