@@ -44,16 +44,6 @@ Eigen::Vector2d BoardXY(const Board& board, int corner_id) {
   return board.CornerPoint(corner_id).head<2>();
 }
 
-// Max corner distance between the tag's corners and their projection by `h`.
-double TagError(const Board& board, const Homography& h, const TagEstimate& t) {
-  const auto ids = board.TagCornerIds(t.tag_id);
-  double e = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    e = std::max(e, (internal::Apply(h, BoardXY(board, ids[k])) - t.corners[k]).norm());
-  }
-  return e;
-}
-
 bool FitTags(const Board& board, const std::vector<const TagEstimate*>& tags, Homography* h) {
   std::vector<Eigen::Vector2d> from, to;
   for (const TagEstimate* t : tags) {
@@ -65,6 +55,24 @@ bool FitTags(const Board& board, const std::vector<const TagEstimate*>& tags, Ho
     }
   }
   return internal::FitHomography(from, to, h);
+}
+
+// Largest residual of one homography fitted to the corners of tags a and b.
+double JointFitError(const Board& board, const TagEstimate& a, const TagEstimate& b) {
+  std::array<Eigen::Vector2d, 8> from, to;
+  int n = 0;
+  for (const TagEstimate* t : {&a, &b}) {
+    const auto ids = board.TagCornerIds(t->tag_id);
+    for (int k = 0; k < 4; ++k, ++n) {
+      from[n] = BoardXY(board, ids[k]);
+      to[n] = t->corners[k];
+    }
+  }
+  Homography h;
+  if (!internal::FitHomography(from.data(), to.data(), nullptr, n, &h)) return 1e18;
+  double e = 0.0;
+  for (int i = 0; i < n; ++i) e = std::max(e, (internal::Apply(h, from[i]) - to[i]).norm());
+  return e;
 }
 
 }  // namespace
@@ -166,20 +174,38 @@ struct GridPipeline {
     return n;
   }
 
+  // Step 4 on the 1-bit grid: the tag's four sides fitted as edges, the
+  // corners where they meet (corner_refinement.h, RefineQuadByEdges). Corners
+  // whose sides fail keep their L-corner fit.
+  void RefineByEdges(const cv::Mat& gray, TagEstimate* t) const {
+    QuadEdgeRefinementOptions eo;
+    eo.border_fraction = 1.0 / 8.0;
+    eo.min_contrast = options.min_contrast;
+    const QuadEdgeRefinementResult r = RefineQuadByEdges(gray, t->corners, eo);
+    for (int k = 0; k < 4; ++k) {
+      if (!r.ok[k]) continue;
+      t->corners[k] = r.corners[k];
+      t->sigma[k] = r.sigma_px[k];
+      t->refined[k] = true;
+      t->dropped[k] = false;
+    }
+  }
+
   // Step 2: keep the seeds that agree with each other. Two seeds at most two
-  // tags apart agree when each one's homography predicts the other's
-  // corners (a local test, so lens distortion does not matter); the largest
-  // group of agreeing seeds is kept, with isolated seeds that no other seed
-  // contradicts. One per id.
+  // tags apart agree when one homography fits both tags' corners (their
+  // joint fit's largest residual below 0.5 px + 0.12 of the tag side when
+  // both are refined, 1.5 px + 0.12 side otherwise): a local test, so lens
+  // distortion matters little (measured on renders, on the ground truth:
+  // <= 0.07 side for neighbours at a fisheye's periphery, <= 0.12 side two
+  // tags apart, while a tag claiming a neighbouring tag's id leaves >= 0.22
+  // side, or 0.15 two apart). The largest group of agreeing seeds is kept,
+  // with isolated seeds that no other seed contradicts. One per id.
   std::map<int, TagEstimate> ConsistentSeeds(const Board& board, const std::vector<TagEstimate>& seeds,
                                              std::vector<TagEstimate>* rejected,
                                              DetectionResult* result) const {
     std::map<int, TagEstimate> accepted;
     const int n = static_cast<int>(seeds.size());
     if (n == 0) return accepted;
-    std::vector<Homography> h(n);
-    std::vector<bool> has_h(n);
-    for (int i = 0; i < n; ++i) has_h[i] = FitTags(board, {&seeds[i]}, &h[i]);
     std::vector<std::vector<int>> agree(n);
     std::vector<int> near_count(n, 0);
     for (int i = 0; i < n; ++i) {
@@ -189,9 +215,10 @@ struct GridPipeline {
         if (std::max(dr, dc) > 2 || seeds[i].tag_id == seeds[j].tag_id) continue;
         ++near_count[i];
         ++near_count[j];
-        if (!has_h[i] || !has_h[j]) continue;
-        const double tol = 1.5 + 0.15 * std::max(seeds[i].MeanSide(), seeds[j].MeanSide());
-        if (TagError(board, h[i], seeds[j]) < tol && TagError(board, h[j], seeds[i]) < tol) {
+        bool refined = true;
+        for (int k = 0; k < 4; ++k) refined = refined && seeds[i].refined[k] && seeds[j].refined[k];
+        const double tol = (refined ? 0.5 : 1.5) + 0.12 * std::max(seeds[i].MeanSide(), seeds[j].MeanSide());
+        if (JointFitError(board, seeds[i], seeds[j]) < tol) {
           agree[i].push_back(j);
           agree[j].push_back(i);
         }
@@ -245,8 +272,9 @@ struct GridPipeline {
 
   // Accepted tags nearest to (row, col) in the grid, excluding `exclude`:
   // those one tag away when there are at least two, else those two away.
+  // With max_distance = 1 only those one tag away.
   std::vector<const TagEstimate*> Neighbours(const Board& board, const std::map<int, TagEstimate>& tags,
-                                             int row, int col, int exclude) const {
+                                             int row, int col, int exclude, int max_distance = 2) const {
     std::vector<const TagEstimate*> near1, near2;
     for (const auto& [nid, t] : tags) {
       if (nid == exclude) continue;
@@ -254,7 +282,7 @@ struct GridPipeline {
       if (d <= 1) near1.push_back(&t);
       if (d <= 2) near2.push_back(&t);
     }
-    return near1.size() >= 2 ? near1 : near2;
+    return near1.size() >= 2 || max_distance < 2 ? near1 : near2;
   }
 
   // Step 3: predict and verify the tags not found as seeds.
@@ -301,21 +329,88 @@ struct GridPipeline {
     }
   }
 
-  // Step 4b: drop corners that disagree with their neighbours' homography.
+  // Where corner k of tag `id` should be, from the tag's other corners and
+  // those of the tags one away (not dropped), weighted towards the corner
+  // (see RejectOutliers); false with fewer than two neighbouring tags or 8
+  // points. `wrms`: the fit's weighted RMS residual, pixels.
+  bool LocalPrediction(const Board& board, const std::map<int, TagEstimate>& tags, int id, int k,
+                       Eigen::Vector2d* predicted, double* wrms) const {
+    const std::vector<const TagEstimate*> near =
+        Neighbours(board, tags, board.TagRow(id), board.TagCol(id), id, /*max_distance=*/1);
+    if (near.size() < 2) return false;
+    const double size = board.aprilgrid().tag_size;
+    const double soft2 = 0.09 * size * size;
+    const Eigen::Vector2d p = BoardXY(board, board.TagCornerIds(id)[k]);
+    thread_local std::vector<Eigen::Vector2d> from, to;
+    thread_local std::vector<double> weight;
+    from.clear();
+    to.clear();
+    weight.clear();
+    auto add = [&](const TagEstimate& u, int skip) {
+      const auto uids = board.TagCornerIds(u.tag_id);
+      for (int j = 0; j < 4; ++j) {
+        if (j == skip || u.dropped[j]) continue;
+        from.push_back(BoardXY(board, uids[j]));
+        to.push_back(u.corners[j]);
+        weight.push_back(1.0 / ((from.back() - p).squaredNorm() + soft2));
+      }
+    };
+    add(tags.at(id), k);
+    for (const TagEstimate* u : near) add(*u, -1);
+    Homography h;
+    if (from.size() < 8 ||
+        !internal::FitHomography(from.data(), to.data(), weight.data(), static_cast<int>(from.size()), &h))
+      return false;
+    double sw = 0.0, swr = 0.0;
+    for (size_t i = 0; i < from.size(); ++i) {
+      sw += weight[i];
+      swr += weight[i] * (internal::Apply(h, from[i]) - to[i]).squaredNorm();
+    }
+    *predicted = internal::Apply(h, p);
+    *wrms = std::sqrt(swr / sw);
+    return predicted->allFinite();
+  }
+
+  // Step 4a: a second try for corners whose fit failed (e.g. from a seed's
+  // poor quad corner): from where their surroundings put them.
+  void RescueCorners(const cv::Mat& gray, const Board& board, std::map<int, TagEstimate>* tags) const {
+    for (auto& [id, t] : *tags) {
+      bool retry = false;
+      for (int k = 0; k < 4; ++k) {
+        Eigen::Vector2d p;
+        double wrms;
+        if (t.refined[k] || !LocalPrediction(board, *tags, id, k, &p, &wrms)) continue;
+        t.corners[k] = p;
+        retry = true;
+      }
+      if (!retry) continue;
+      Refine(gray, &t);
+      for (int k = 0; k < 4; ++k) t.dropped[k] = !t.refined[k];
+    }
+  }
+
+  // Step 4b: drop corners that disagree with their surroundings. Each corner
+  // is predicted, leaving it out, by a homography fitted to the other corners
+  // of its tag and of the tags around it (grid distance 1), weighted by
+  // 1 / (d^2 + (0.3 tag size)^2) with d the board distance to the corner: a
+  // local fit, so that lens distortion moves the prediction little (on the
+  // ground truth of renders: <= 0.06 of the tag side at a fisheye's
+  // periphery, where the neighbours' homography alone is off by up to 0.1).
+  // The tolerance is the larger of the options' and 6 times the fit's
+  // weighted RMS residual (which grows where the neighbourhood is visibly no
+  // homography image; <= 5.2 times on that truth). Only tags with at least
+  // two neighbouring tags are checked.
   void RejectOutliers(const Board& board, std::map<int, TagEstimate>* tags) const {
     std::map<int, std::array<bool, 4>> drop;
     for (const auto& [id, t] : *tags) {
-      const std::vector<const TagEstimate*> near =
-          Neighbours(board, *tags, board.TagRow(id), board.TagCol(id), id);
       std::array<bool, 4> d{{false, false, false, false}};
-      Homography h;
-      if (near.size() >= 2 && FitTags(board, near, &h)) {
-        const double tol = std::max(options.homography_tolerance_px,
-                                    options.homography_tolerance_rel * t.MeanSide());
-        const auto ids = board.TagCornerIds(id);
-        for (int k = 0; k < 4; ++k) {
-          d[k] = (internal::Apply(h, BoardXY(board, ids[k])) - t.corners[k]).norm() > tol;
-        }
+      const double tol0 = std::max(options.homography_tolerance_px,
+                                   options.homography_tolerance_rel * t.MeanSide());
+      for (int k = 0; k < 4; ++k) {
+        Eigen::Vector2d p;
+        double wrms;
+        if (t.dropped[k] || !LocalPrediction(board, *tags, id, k, &p, &wrms)) continue;
+        d[k] = (p - t.corners[k]).norm() > std::max(tol0, 6.0 * wrms);
       }
       drop[id] = d;
     }
@@ -340,14 +435,18 @@ struct GridPipeline {
     for (auto& [b, seeds] : seeds_by_board) {
       const Board& board = targets.board(b);
       std::vector<TagEstimate> rejected;
-      std::map<int, TagEstimate> tags = ConsistentSeeds(board, seeds, &rejected, &result);
       if (options.refine_corners) {
-        for (auto& [id, t] : tags) Refine(gray, &t);
+        for (TagEstimate& t : seeds) Refine(gray, &t);
       }
+      std::map<int, TagEstimate> tags = ConsistentSeeds(board, seeds, &rejected, &result);
       if (options.grid_prediction) GrowGrid(gray, board, &tags, &result);
       if (options.refine_corners) {
         for (auto& [id, t] : tags) {
           for (int k = 0; k < 4; ++k) t.dropped[k] = !t.refined[k];
+        }
+        RescueCorners(gray, board, &tags);
+        if (options.border_bits == 1 && options.edge_refinement) {
+          for (auto& [id, t] : tags) RefineByEdges(gray, &t);
         }
       }
       RejectOutliers(board, &tags);

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rigcal/detection/corner_refinement.h"
+#include "rigcal/io/dataset.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
@@ -63,6 +64,24 @@ double OuterSquareGrey(const cv::Mat& gray, const Grid& g, int cols, int r, int 
   const Eigen::Vector2d p = g[r * cols + c];
   const Eigen::Vector2d along_c = g[r * cols + c + dc] - p, along_r = g[(r + dr) * cols + c] - p;
   return MeanGrey(gray, p - 0.5 * along_c - 0.5 * along_r);
+}
+
+// cv::cornerSubPix on `pts` with a window about a third of the grid's
+// smallest square (measured on `grid`, the full rows x cols grid; `pts`
+// itself when null).
+void CornerSubPix(const cv::Mat& gray, int rows, int cols, std::vector<cv::Point2f>* pts,
+                  const Grid* grid = nullptr) {
+  double side = 1e9;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c + 1 < cols; ++c) {
+      const int i = r * cols + c;
+      side = std::min(side, grid ? ((*grid)[i + 1] - (*grid)[i]).norm()
+                                 : static_cast<double>(cv::norm((*pts)[i + 1] - (*pts)[i])));
+    }
+  }
+  const int half = std::clamp(static_cast<int>(side / 3), 2, 11);
+  cv::cornerSubPix(gray, *pts, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
 }
 
 double AngleOf(const BoardObservation& obs, const Board& board) {
@@ -147,18 +166,15 @@ DetectionResult CheckerboardDetector::Detect(const cv::Mat& gray) const {
     if (options_.method != CheckerboardMethod::kSectorBased) {
       found = cv::findChessboardCorners(gray, pattern, pts,
                                         cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-      if (found) {
-        // Window about a third of the smallest square.
-        double side = 1e9;
-        for (int r = 0; r < rows; ++r)
-          for (int c = 0; c + 1 < cols; ++c)
-            side = std::min(side, static_cast<double>(cv::norm(pts[r * cols + c + 1] - pts[r * cols + c])));
-        const int half = std::clamp(static_cast<int>(side / 3), 2, 11);
-        cv::cornerSubPix(gray, pts, cv::Size(half, half), cv::Size(-1, -1),
-                         cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
-      }
+      // cornerSubPix here only without rigcal's fit, which starts from the
+      // classic detector's corners as they come (cornerSubPix first cost
+      // more than the fit itself) and falls back to cornerSubPix below for
+      // the corners whose fit fails.
+      if (found && !options_.refine_corners) CornerSubPix(gray, rows, cols, &pts);
     }
+    bool sector_based = false;
     if (!found && options_.method != CheckerboardMethod::kClassic) {
+      sector_based = true;
       found = cv::findChessboardCornersSB(gray, pattern, pts, cv::CALIB_CB_NORMALIZE_IMAGE);
       if (!found) {
         found = cv::findChessboardCornersSB(gray, pattern, pts,
@@ -210,6 +226,7 @@ DetectionResult CheckerboardDetector::Detect(const cv::Mat& gray) const {
     ro.model = CornerModel::kXJunction;
     ro.window_extent = options_.refine_extent;
     ro.radius_px = options_.refine_max_radius_px;
+    std::vector<int> unrefined;  // corners whose fit failed
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < cols; ++c) {
         const int id = r * cols + c;
@@ -225,10 +242,21 @@ DetectionResult CheckerboardDetector::Detect(const cv::Mat& gray) const {
           if (fit.ok) {
             co.pixel = fit.pixel;
             co.sigma_px = std::max(fit.sigma_px, options_.min_sigma_px);
+          } else {
+            unrefined.push_back(id);
           }
         }
         obs.corners.push_back(co);
       }
+    }
+    if (!unrefined.empty() && !sector_based) {
+      // The classic detector's corners are no sub-pixel estimates: cornerSubPix
+      // for those the fit could not refine.
+      std::vector<cv::Point2f> fallback;
+      for (int id : unrefined) fallback.emplace_back(static_cast<float>(q[id].x()), static_cast<float>(q[id].y()));
+      CornerSubPix(gray, rows, cols, &fallback, &q);
+      for (size_t i = 0; i < unrefined.size(); ++i)
+        obs.corners[unrefined[i]].pixel = Eigen::Vector2d(fallback[i].x, fallback[i].y);
     }
     if (ambiguous) {
       result.warnings.push_back(
@@ -245,6 +273,70 @@ DetectionResult CheckerboardDetector::Detect(const cv::Mat& gray) const {
   return result;
 }
 
+namespace {
+
+// Union-find over observations with, per observation, its label offset to
+// its root modulo m: label(x) = label(root) + offset(x) (mod m).
+class LabelForest {
+ public:
+  LabelForest(int n, int m) : parent_(n), offset_(n, 0), m_(m) {
+    for (int i = 0; i < n; ++i) parent_[i] = i;
+  }
+  int Find(int x, int* offset) {
+    int off = 0, r = x;
+    while (parent_[r] != r) {
+      off += offset_[r];
+      r = parent_[r];
+    }
+    // Path compression.
+    int cur = x, cur_off = off;
+    while (parent_[cur] != cur) {
+      const int next = parent_[cur], next_off = cur_off - offset_[cur];
+      parent_[cur] = r;
+      offset_[cur] = Mod(cur_off);
+      cur = next;
+      cur_off = next_off;
+    }
+    *offset = Mod(off);
+    return r;
+  }
+  // Adds label(y) - label(x) = d; false (and nothing changed) when that
+  // contradicts what is known.
+  bool Join(int x, int y, int d) {
+    int ox, oy;
+    const int rx = Find(x, &ox), ry = Find(y, &oy);
+    if (rx == ry) return Mod(oy - ox - d) == 0;
+    // label(ry) = label(rx) + ox + d - oy.
+    parent_[ry] = rx;
+    offset_[ry] = Mod(ox + d - oy);
+    return true;
+  }
+
+ private:
+  int Mod(int v) const { return ((v % m_) + m_) % m_; }
+  std::vector<int> parent_, offset_;
+  int m_;
+};
+
+}  // namespace
+
+// Every observation of an ambiguous board gets a label k (it is re-ordered by
+// k turns of the board's symmetry, which adds k * step to its in-image angle
+// AngleOf). Two kinds of evidence relate labels:
+//  - over time, within a camera: the board's in-image angle changes little
+//    between a camera's consecutive observations, so the labels are chosen
+//    to keep it continuous (a camera whose single-image choice flips as the
+//    board turns past 90 degrees is followed through the flip);
+//  - across cameras, within a frame: the in-image angle between two
+//    cameras' views of the board is nearly constant over a rigid rig's
+//    frames (its typical value per camera pair from all frames both see).
+// Each piece of evidence fixes a label difference when its angle residual
+// is below a quarter step (clear-cut); they are applied across cameras
+// first, each kind from the most clear-cut on, each only if it does not
+// contradict those before. Every
+// group of linked observations then takes the common turn that puts its x
+// axes most to the right in the images. Frames whose cameras still disagree
+// have that board's observations removed from every camera.
 std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& targets,
                                                          std::vector<CameraObservations>* cameras) {
   std::vector<std::string> notes;
@@ -252,78 +344,126 @@ std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& target
   for (const Board& board : targets.boards()) {
     if (!CheckerboardOrientationAmbiguous(board)) continue;
     const int m = board.Rows() == board.Cols() ? 4 : 2;  // symmetry order
+    const int turns_per_step = m == 4 ? 1 : 2;           // RotateIds quarter turns per step
     const double step = 2 * M_PI / m;
-    // frame id -> per camera: the observation (or null).
-    std::map<std::string, std::vector<BoardObservation*>> frames;
+    struct Obs {
+      int cam;
+      std::string frame_id;
+      BoardObservation* obs;
+      double angle;
+    };
+    std::vector<Obs> nodes;
+    std::vector<std::vector<int>> by_cam(num_cams);  // node indices in frame order
+    std::map<std::string, std::vector<int>> by_frame;  // frame id -> node per camera (-1: none)
     for (int c = 0; c < num_cams; ++c) {
-      for (auto& f : (*cameras)[c].frames) {
-        for (auto& b : f.result.boards) {
-          if (b.board_id != board.id()) continue;
-          auto& v = frames[f.frame_id];
-          v.resize(num_cams, nullptr);
-          v[c] = &b;
+      std::vector<FrameObservations*> frames;
+      for (auto& f : (*cameras)[c].frames) frames.push_back(&f);
+      std::stable_sort(frames.begin(), frames.end(), [](const FrameObservations* a, const FrameObservations* b) {
+        return NaturalLess(a->frame_id, b->frame_id);
+      });
+      for (FrameObservations* f : frames) {
+        for (auto& b : f->result.boards) {
+          if (b.board_id != board.id() || b.corners.empty()) continue;
+          const int i = static_cast<int>(nodes.size());
+          nodes.push_back({c, f->frame_id, &b, AngleOf(b, board)});
+          by_cam[c].push_back(i);
+          auto& v = by_frame[f->frame_id];
+          v.resize(num_cams, -1);
+          v[c] = i;
         }
       }
     }
-    // delta[c]: typical angle of camera c's view minus camera 0's, modulo step.
-    std::vector<double> delta(num_cams, 0.0);
-    std::vector<bool> has_delta(num_cams, false);
-    has_delta[0] = true;
-    for (int c = 1; c < num_cams; ++c) {
-      std::vector<double> d;
-      for (auto& [id, v] : frames)
-        if (v[0] && v[c]) d.push_back(Wrap(AngleOf(*v[c], board) - AngleOf(*v[0], board)));
-      if (d.empty()) continue;
-      double sx = 0, sy = 0;
-      for (double a : d) {
-        sx += std::cos(m * a);
-        sy += std::sin(m * a);
-      }
-      const double base = std::atan2(sy, sx) / m;
-      int best_k = 0, best_count = -1;
-      for (int k = 0; k < m; ++k) {
-        int count = 0;
-        for (double a : d) count += std::abs(Wrap(a - base - k * step)) < step / 2;
-        if (count > best_count) {
-          best_count = count;
-          best_k = k;
+    if (nodes.empty()) continue;
+    // Typical angle of camera c2's view minus camera c1's, modulo the step
+    // (circular mean of m times the differences), per camera pair.
+    std::map<std::pair<int, int>, double> delta;
+    for (int c1 = 0; c1 < num_cams; ++c1) {
+      for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
+        double sx = 0, sy = 0;
+        int n = 0;
+        for (auto& [id, v] : by_frame) {
+          if (v[c1] < 0 || v[c2] < 0) continue;
+          const double a = Wrap(nodes[v[c2]].angle - nodes[v[c1]].angle);
+          sx += std::cos(m * a);
+          sy += std::sin(m * a);
+          ++n;
         }
+        if (n > 0) delta[{c1, c2}] = std::atan2(sy, sx) / m;
       }
-      delta[c] = Wrap(base + best_k * step);
-      has_delta[c] = true;
     }
-    int flipped = 0, dropped = 0;
-    for (auto& [frame_id, v] : frames) {
-      // Reference: the camera whose choice was most clear-cut (x axis most to the right).
-      int ref = -1;
-      double ref_conf = -1;
-      for (int c = 0; c < num_cams; ++c) {
-        if (!v[c] || !has_delta[c]) continue;
-        const double conf = std::cos(AngleOf(*v[c], board));
-        if (conf > ref_conf) {
-          ref_conf = conf;
-          ref = c;
+    // Evidence: label(y) - label(x) = d with its residual.
+    struct Link {
+      int x, y, d;
+      double residual;
+      bool across;  // across cameras (else over time)
+    };
+    std::vector<Link> links;
+    auto add_link = [&](int x, int y, double expected, bool across) {
+      // After labelling, angle(y) + d_y step - angle(x) - d_x step = expected.
+      const double off = Wrap(expected - (nodes[y].angle - nodes[x].angle));
+      const int d = static_cast<int>(std::lround(off / step));
+      const double residual = std::abs(Wrap(off - d * step));
+      if (residual < step / 4) links.push_back({x, y, d, residual, across});
+    };
+    for (int c = 0; c < num_cams; ++c)
+      for (size_t i = 1; i < by_cam[c].size(); ++i) add_link(by_cam[c][i - 1], by_cam[c][i], 0.0, false);
+    for (auto& [id, v] : by_frame) {
+      for (int c1 = 0; c1 < num_cams; ++c1) {
+        for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
+          if (v[c1] < 0 || v[c2] < 0) continue;
+          add_link(v[c1], v[c2], delta.at({c1, c2}), true);
         }
       }
-      if (ref < 0) continue;
+    }
+    // Across cameras first (a rig's cameras keep their angle whatever the
+    // motion; a camera's neighbouring frames only if the motion is slow).
+    std::stable_sort(links.begin(), links.end(), [](const Link& a, const Link& b) {
+      return a.across != b.across ? a.across : a.residual < b.residual;
+    });
+    LabelForest forest(static_cast<int>(nodes.size()), m);
+    int contradicted = 0;
+    for (const Link& l : links) contradicted += !forest.Join(l.x, l.y, l.d);
+    // Per group: the common turn that puts the x axes most to the right.
+    std::map<int, std::vector<double>> score;  // root -> per turn k: sum of cos(angle)
+    std::vector<int> label(nodes.size());
+    std::vector<int> root(nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      root[i] = forest.Find(static_cast<int>(i), &label[i]);
+      auto& sc = score[root[i]];
+      sc.resize(m, 0.0);
+      for (int k = 0; k < m; ++k) sc[k] += std::cos(nodes[i].angle + (label[i] + k) * step);
+    }
+    int reordered = 0;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const auto& sc = score[root[i]];
+      const int k0 = static_cast<int>(std::max_element(sc.begin(), sc.end()) - sc.begin());
+      const int k = (label[i] + k0) % m;
+      if (k != 0) {
+        RotateIds(board, turns_per_step * k, nodes[i].obs);
+        nodes[i].angle = AngleOf(*nodes[i].obs, board);
+        ++reordered;
+      }
+    }
+    // Groups per camera: more than one means a camera's orientation could not
+    // be followed across some gap (too large a turn between observations).
+    int breaks = 0;
+    for (int c = 0; c < num_cams; ++c)
+      for (size_t i = 1; i < by_cam[c].size(); ++i) breaks += root[by_cam[c][i]] != root[by_cam[c][i - 1]];
+    // Frames whose cameras still disagree lose this board everywhere.
+    int dropped = 0;
+    for (auto& [id, v] : by_frame) {
       bool consistent = true;
-      for (int c = 0; c < num_cams; ++c) {
-        if (c == ref || !v[c] || !has_delta[c]) continue;
-        const double expected = delta[c] - delta[ref];
-        const double off = Wrap(AngleOf(*v[c], board) - AngleOf(*v[ref], board) - expected);
-        const int k = static_cast<int>(std::lround(off / step));
-        if (k != 0) {
-          RotateIds(board, (m == 4 ? 1 : 2) * k, v[c]);
-          ++flipped;
+      for (int c1 = 0; c1 < num_cams; ++c1) {
+        for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
+          if (v[c1] < 0 || v[c2] < 0) continue;
+          const double rest = Wrap(nodes[v[c2]].angle - nodes[v[c1]].angle - delta.at({c1, c2}));
+          if (std::abs(rest) > step / 4) consistent = false;
         }
-        const double rest = Wrap(AngleOf(*v[c], board) - AngleOf(*v[ref], board) - expected);
-        if (std::abs(rest) > step / 4) consistent = false;
       }
-      if (!consistent) {
-        for (int c = 0; c < num_cams; ++c)
-          if (v[c]) v[c]->corners.clear();
-        ++dropped;
-      }
+      if (consistent) continue;
+      for (int c = 0; c < num_cams; ++c)
+        if (v[c] >= 0) nodes[v[c]].obs->corners.clear();
+      ++dropped;
     }
     // Remove emptied observations.
     for (auto& cam : *cameras) {
@@ -335,9 +475,15 @@ std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& target
       }
     }
     std::ostringstream s;
-    s << "checkerboard " << board.id() << " is orientation-ambiguous (rows + cols even): "
-      << flipped << " view(s) re-ordered to agree with the other cameras, " << dropped
-      << " frame(s) dropped because the cameras could not be reconciled";
+    s << "checkerboard " << board.id() << " is orientation-ambiguous (rows + cols even): " << reordered
+      << " view(s) re-ordered to agree with the camera's neighbouring frames and with the other cameras, "
+      << dropped << " frame(s) dropped because the cameras could not be reconciled";
+    if (breaks > 0) {
+      s << "; in " << breaks << " place(s) a camera's views could not be linked to its previous view "
+        << "(the board turned too far in between), so the ids on either side may differ by a "
+        << (m == 4 ? "quarter or half" : "half") << " turn";
+    }
+    if (contradicted > 0) s << "; " << contradicted << " weaker cue(s) disagreed and were ignored";
     notes.push_back(s.str());
   }
   return notes;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <sstream>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -19,26 +20,24 @@ namespace {
 #define RIGCAL_ALWAYS_INLINE inline
 #endif
 
+// Parameters: cx, cy (relative to the window centre), t1, t2, a, b, k.
 constexpr int kNumParams = 7;
-constexpr double kMaxSharpness = 2.75;  // cx, cy (relative to the window centre), t1, t2, a, b, k
+constexpr double kMaxSharpness = 2.75;
 using Params = Eigen::Matrix<double, kNumParams, 1>;
+using Matrix7 = Eigen::Matrix<double, kNumParams, kNumParams>;
 
-// The window's pixels and, per pixel, the model's terms at the last
-// evaluated parameters (kept so that an accepted Levenberg-Marquardt step
-// builds its normal equations without evaluating the profiles again).
+// The per-pixel work runs in single precision over kLanes pixels at a time,
+// each lane with its own accumulators: the loops vectorise (SSE2 or wider)
+// without reassociating any sum, so the result does not depend on the
+// vector width. Grey levels, pixel offsets (< 30 px) and the sums over a
+// window (< 2000 pixels) need far less than float's 24 bits.
+constexpr int kLanes = 8;
+
+// The window's pixels, padded with zero-mask pixels to a multiple of kLanes.
 struct Window {
-  std::vector<double> dx, dy, value;  // pixel offsets from the centre, grey levels
-  // Scratch, Size() each: profiles f1, f2, their derivatives g1, g2, the
-  // distances d1, d2 along the normals and q1, q2 along the edges, residual r.
-  std::vector<double> f1, f2, g1, g2, d1, d2, q1, q2, r;
-  // Jacobian, column-major Size() x kNumParams.
-  std::vector<double> jac;
-  int Size() const { return static_cast<int>(value.size()); }
-  void ResizeScratch() {
-    const size_t n = value.size();
-    for (auto* v : {&f1, &f2, &g1, &g2, &d1, &d2, &q1, &q2, &r}) v->resize(n);
-    jac.resize(n * kNumParams);
-  }
+  std::vector<float> dx, dy, value, mask;  // offsets from the centre (pixels), grey levels, 1 / 0
+  int size = 0;                            // pixels with mask 1
+  int Padded() const { return static_cast<int>(mask.size()); }
 };
 
 // Window shape: a disc of `radius` (axes empty) or the parallelogram
@@ -56,197 +55,246 @@ struct WindowShape {
 bool CollectWindow(const cv::Mat& gray, const Eigen::Vector2d& centre, const WindowShape& shape,
                    Window* window) {
   const double r = shape.half_extent;
-  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x() - r)));
-  const int x1 = std::min(gray.cols - 1, static_cast<int>(std::ceil(centre.x() + r)));
-  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y() - r)));
-  const int y1 = std::min(gray.rows - 1, static_cast<int>(std::ceil(centre.y() + r)));
   window->dx.clear();
   window->dy.clear();
   window->value.clear();
+  window->mask.clear();
   int total = 0;
   const int fx0 = static_cast<int>(std::floor(centre.x() - r)), fx1 = static_cast<int>(std::ceil(centre.x() + r));
   const int fy0 = static_cast<int>(std::floor(centre.y() - r)), fy1 = static_cast<int>(std::ceil(centre.y() + r));
-  auto inside = [&](double ddx, double ddy) {
-    if (!shape.parallelogram) return ddx * ddx + ddy * ddy <= shape.radius * shape.radius;
-    const Eigen::Vector2d ab = shape.to_ab * Eigen::Vector2d(ddx, ddy);
-    return std::abs(ab.x()) <= 1.0 && std::abs(ab.y()) <= 1.0;
-  };
+  const double r2 = shape.radius * shape.radius;
+  const double m00 = shape.to_ab(0, 0), m01 = shape.to_ab(0, 1), m10 = shape.to_ab(1, 0), m11 = shape.to_ab(1, 1);
   for (int y = fy0; y <= fy1; ++y) {
-    for (int x = fx0; x <= fx1; ++x) {
-      const double ddx = x - centre.x(), ddy = y - centre.y();
-      if (!inside(ddx, ddy)) continue;
-      ++total;
-      if (x < x0 || x > x1 || y < y0 || y > y1) continue;
-      window->dx.push_back(ddx);
-      window->dy.push_back(ddy);
-      window->value.push_back(gray.ptr<uint8_t>(y)[x]);
+    const double ddy = y - centre.y();
+    // The row's span of the shape, [lo, hi] in x - centre.x().
+    double lo = -r - 1, hi = r + 1;
+    if (!shape.parallelogram) {
+      const double h2 = r2 - ddy * ddy;
+      if (h2 < 0) continue;
+      hi = std::sqrt(h2);
+      lo = -hi;
+    } else {
+      // |m00 dx + m01 dy| <= 1 and |m10 dx + m11 dy| <= 1.
+      for (const auto& [mx, my] : {std::pair<double, double>{m00, m01}, {m10, m11}}) {
+        const double c = my * ddy;
+        if (std::abs(mx) < 1e-12) {
+          if (std::abs(c) > 1.0) lo = hi + 1;
+          continue;
+        }
+        const double a = (-1.0 - c) / mx, b = (1.0 - c) / mx;
+        lo = std::max(lo, std::min(a, b));
+        hi = std::min(hi, std::max(a, b));
+      }
+    }
+    const int x0 = std::max(fx0, static_cast<int>(std::ceil(centre.x() + lo)));
+    const int x1 = std::min(fx1, static_cast<int>(std::floor(centre.x() + hi)));
+    if (x1 < x0) continue;
+    total += x1 - x0 + 1;
+    if (y < 0 || y >= gray.rows) continue;
+    const uint8_t* row = gray.ptr<uint8_t>(y);
+    for (int x = std::max(x0, 0); x <= std::min(x1, gray.cols - 1); ++x) {
+      window->dx.push_back(static_cast<float>(x - centre.x()));
+      window->dy.push_back(static_cast<float>(ddy));
+      window->value.push_back(row[x]);
     }
   }
-  window->ResizeScratch();
-  return window->Size() >= 12 && window->Size() >= 0.6 * total;
+  window->size = static_cast<int>(window->value.size());
+  window->mask.assign(window->size, 1.0f);
+  while (window->mask.size() % kLanes != 0) {
+    window->dx.push_back(0.0f);
+    window->dy.push_back(0.0f);
+    window->value.push_back(0.0f);
+    window->mask.push_back(0.0f);
+  }
+  return window->size >= 12 && window->size >= 0.6 * total;
 }
 
-// exp(x) for x <= 0 (inlined, branch-free; relative error below 1e-15):
-// x = n ln2 + r with |r| <= ln2 / 2, exp(r) by its Taylor series to degree
-// 13, 2^n from the exponent bits. Arguments below -700 give exp(-700).
-RIGCAL_ALWAYS_INLINE double ExpNonPositive(double x) {
-  // max(x, -700) without a branch (so that the loops calling this
-  // vectorise); off by ~1e-13 at most, which exp turns into a relative 1e-13.
-  x = 0.5 * ((x - 700.0) + std::fabs(x + 700.0));
-  constexpr double kLog2e = 1.4426950408889634;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
-  // Round to nearest by the 1.5 * 2^52 trick (no libm call); n in [-1010, 0].
-  constexpr double kShift = 6755399441055744.0;
-  const double shifted = x * kLog2e + kShift;
-  const double n = shifted - kShift;
-  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
-  double e = 1.0 / 6227020800.0;  // 1/13!
-  e = e * r + 1.0 / 479001600.0;
-  e = e * r + 1.0 / 39916800.0;
-  e = e * r + 1.0 / 3628800.0;
-  e = e * r + 1.0 / 362880.0;
-  e = e * r + 1.0 / 40320.0;
-  e = e * r + 1.0 / 5040.0;
-  e = e * r + 1.0 / 720.0;
-  e = e * r + 1.0 / 120.0;
-  e = e * r + 1.0 / 24.0;
-  e = e * r + 1.0 / 6.0;
-  e = e * r + 0.5;
-  e = e * r + 1.0;
-  e = e * r + 1.0;
-  uint64_t bits;
+// exp(x) for x <= 0 in single precision (inlined, branch-free, vectorisable;
+// relative error below 3e-7): x = n ln2 + r with |r| <= ln2 / 2, exp(r) by
+// its Taylor series to degree 7, 2^n from the exponent bits. Arguments below
+// -87 give exp(-87).
+RIGCAL_ALWAYS_INLINE float ExpNonPositive(float x) {
+  // max(x, -87) on the bit patterns (for x <= 0 the unsigned pattern grows
+  // with |x|): an integer comparison, which the vectoriser if-converts where
+  // a float one (that may trap) it does not.
+  uint32_t xbits;
+  std::memcpy(&xbits, &x, sizeof xbits);
+  constexpr uint32_t kMinus87 = 0xC2AE0000u;  // -87.0f
+  xbits = xbits < kMinus87 ? xbits : kMinus87;
+  std::memcpy(&x, &xbits, sizeof x);
+  constexpr float kLog2e = 1.44269504f;
+  constexpr float kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f;
+  // Round to nearest by the 1.5 * 2^23 trick; n in [-126, 0].
+  constexpr float kShift = 12582912.0f;
+  const float shifted = x * kLog2e + kShift;
+  const float n = shifted - kShift;
+  const float r = (x - n * kLn2Hi) - n * kLn2Lo;
+  float e = 1.0f / 5040.0f;
+  e = e * r + 1.0f / 720.0f;
+  e = e * r + 1.0f / 120.0f;
+  e = e * r + 1.0f / 24.0f;
+  e = e * r + 1.0f / 6.0f;
+  e = e * r + 0.5f;
+  e = e * r + 1.0f;
+  e = e * r + 1.0f;
+  uint32_t bits;
   std::memcpy(&bits, &shifted, sizeof bits);  // low bits: n in two's complement
-  bits = (bits + 1023) << 52;
-  double scale;
+  bits = (bits + 127u) << 23;
+  float scale;
   std::memcpy(&scale, &bits, sizeof scale);
   return e * scale;
 }
 
-RIGCAL_ALWAYS_INLINE double FastTanh(double t) {
-  const double e = ExpNonPositive(-2.0 * std::fabs(t));
-  return std::copysign((1.0 - e) / (1.0 + e), t);
-}
-
-// Profile and its derivative with respect to its argument.
-RIGCAL_ALWAYS_INLINE void Profile(CornerModel model, double t, double* s, double* ds) {
-  const double th = FastTanh(t);
-  if (model == CornerModel::kXJunction) {
+// Edge profile (tanh for the X-junction, (1 + tanh) / 2 for the L-corner)
+// and its derivative.
+template <CornerModel kModel>
+RIGCAL_ALWAYS_INLINE void Profile(float t, float* s, float* ds) {
+  const float e = ExpNonPositive(-2.0f * std::fabs(t));
+  const float th = std::copysign((1.0f - e) / (1.0f + e), t);
+  if (kModel == CornerModel::kXJunction) {
     *s = th;
-    *ds = 1.0 - th * th;
+    *ds = 1.0f - th * th;
   } else {
-    *s = 0.5 * (1.0 + th);
-    *ds = 0.5 * (1.0 - th * th);
+    *s = 0.5f * (1.0f + th);
+    *ds = 0.5f * (1.0f - th * th);
   }
 }
 
-// Profiles for every pixel (restrict-qualified parameters, so that the loop
-// vectorises without alias checks).
-template <CornerModel kModel>
-void ProfilesKernel(int n, double cx, double cy, double c1, double s1, double c2, double s2, double k,
-                    const double* __restrict dx, const double* __restrict dy, double* __restrict f1,
-                    double* __restrict f2, double* __restrict g1, double* __restrict g2,
-                    double* __restrict d1, double* __restrict d2, double* __restrict q1,
-                    double* __restrict q2) {
-  for (int i = 0; i < n; ++i) {
-    const double ex = dx[i] - cx, ey = dy[i] - cy;
-    const double e1 = c1 * ex + s1 * ey, e2 = c2 * ex + s2 * ey;
-    d1[i] = e1;
-    d2[i] = e2;
-    q1[i] = -s1 * ex + c1 * ey;
-    q2[i] = -s2 * ex + c2 * ey;
-    Profile(kModel, k * e1, &f1[i], &g1[i]);
-    Profile(kModel, k * e2, &f2[i], &g2[i]);
-  }
-}
-
-// Profiles at p for every pixel of the window (into its scratch).
-template <CornerModel kModel>
-void Profiles(Window* w, const Params& p) {
-  ProfilesKernel<kModel>(w->Size(), p[0], p[1], std::cos(p[2]), std::sin(p[2]), std::cos(p[3]),
-                         std::sin(p[3]), p[6], w->dx.data(), w->dy.data(), w->f1.data(), w->f2.data(),
-                         w->g1.data(), w->g2.data(), w->d1.data(), w->d2.data(), w->q1.data(),
-                         w->q2.data());
-}
-
-// Sum of squared residuals at p; leaves the per-pixel terms in w's scratch.
-double Cost(CornerModel model, Window* w, const Params& p) {
-  if (model == CornerModel::kXJunction) {
-    Profiles<CornerModel::kXJunction>(w, p);
-  } else {
-    Profiles<CornerModel::kLCorner>(w, p);
-  }
-  const double a = p[4], b = p[5];
-  const int n = w->Size();
-  const double* __restrict f1 = w->f1.data();
-  const double* __restrict f2 = w->f2.data();
-  const double* __restrict value = w->value.data();
-  double* __restrict res = w->r.data();
-  for (int i = 0; i < n; ++i) res[i] = a + b * f1[i] * f2[i] - value[i];
+// Cost, J^T r and J^T J (upper triangle) at one parameter vector.
+struct Normal {
   double cost = 0.0;
-  for (int i = 0; i < n; ++i) cost += res[i] * res[i];
-  return cost;
-}
+  Params jtr = Params::Zero();
+  Matrix7 jtj = Matrix7::Zero();
+};
 
-// Jacobian columns j0..j6 (n each, consecutive in `jac`) from the per-pixel terms.
-void JacobianKernel(int n, double c1, double s1, double c2, double s2, double b, double k,
-                    const double* __restrict f1, const double* __restrict f2,
-                    const double* __restrict g1, const double* __restrict g2,
-                    const double* __restrict d1, const double* __restrict d2,
-                    const double* __restrict q1, const double* __restrict q2,
-                    double* __restrict j0, double* __restrict j1, double* __restrict j2,
-                    double* __restrict j3, double* __restrict j4, double* __restrict j5,
-                    double* __restrict j6) {
-  for (int i = 0; i < n; ++i) {
-    const double bf2g1 = b * f2[i] * g1[i], bf1g2 = b * f1[i] * g2[i];
-    j0[i] = -k * (bf2g1 * c1 + bf1g2 * c2);
-    j1[i] = -k * (bf2g1 * s1 + bf1g2 * s2);
-    j2[i] = k * bf2g1 * q1[i];
-    j3[i] = k * bf1g2 * q2[i];
-    j4[i] = 1.0;
-    j5[i] = f1[i] * f2[i];
-    j6[i] = bf2g1 * d1[i] + bf1g2 * d2[i];
+// Indices of the 28 upper-triangle entries of J^T J in the accumulators.
+constexpr int kNumSums = 1 + kNumParams + kNumParams * (kNumParams + 1) / 2;
+
+// One pass over the window: residuals r = a + b f1 f2 - value, the Jacobian
+// rows (d r / d params) and their sums, per lane.
+template <CornerModel kModel>
+RIGCAL_ALWAYS_INLINE void EvaluateBody(const Window& w, const Params& p, Normal* out) {
+  const float cx = static_cast<float>(p[0]), cy = static_cast<float>(p[1]);
+  const float c1 = static_cast<float>(std::cos(p[2])), s1 = static_cast<float>(std::sin(p[2]));
+  const float c2 = static_cast<float>(std::cos(p[3])), s2 = static_cast<float>(std::sin(p[3]));
+  const float a = static_cast<float>(p[4]), b = static_cast<float>(p[5]), k = static_cast<float>(p[6]);
+  alignas(32) float acc[kNumSums][kLanes] = {};
+  const int n = w.Padded();
+  const float* __restrict dx = w.dx.data();
+  const float* __restrict dy = w.dy.data();
+  const float* __restrict value = w.value.data();
+  const float* __restrict mask = w.mask.data();
+  for (int i = 0; i < n; i += kLanes) {
+    for (int l = 0; l < kLanes; ++l) {
+      const float m = mask[i + l];
+      const float ex = dx[i + l] - cx, ey = dy[i + l] - cy;
+      const float d1 = c1 * ex + s1 * ey, d2 = c2 * ex + s2 * ey;
+      const float q1 = c1 * ey - s1 * ex, q2 = c2 * ey - s2 * ex;
+      float f1, g1, f2, g2;
+      Profile<kModel>(k * d1, &f1, &g1);
+      Profile<kModel>(k * d2, &f2, &g2);
+      const float f12 = f1 * f2;
+      const float r = m * (a + b * f12 - value[i + l]);
+      const float bg1 = m * b * f2 * g1, bg2 = m * b * f1 * g2;
+      const float j0 = -k * (bg1 * c1 + bg2 * c2);
+      const float j1 = -k * (bg1 * s1 + bg2 * s2);
+      const float j2 = k * bg1 * q1;
+      const float j3 = k * bg2 * q2;
+      const float j4 = m;
+      const float j5 = m * f12;
+      const float j6 = bg1 * d1 + bg2 * d2;
+      // Written out so that the lane loop vectorises: cost, J^T r, then
+      // the upper triangle of J^T J row by row.
+      acc[0][l] += r * r;
+      acc[1][l] += j0 * r;
+      acc[2][l] += j1 * r;
+      acc[3][l] += j2 * r;
+      acc[4][l] += j3 * r;
+      acc[5][l] += j4 * r;
+      acc[6][l] += j5 * r;
+      acc[7][l] += j6 * r;
+      acc[8][l] += j0 * j0; acc[9][l] += j0 * j1; acc[10][l] += j0 * j2; acc[11][l] += j0 * j3;
+      acc[12][l] += j0 * j4; acc[13][l] += j0 * j5; acc[14][l] += j0 * j6;
+      acc[15][l] += j1 * j1; acc[16][l] += j1 * j2; acc[17][l] += j1 * j3; acc[18][l] += j1 * j4;
+      acc[19][l] += j1 * j5; acc[20][l] += j1 * j6;
+      acc[21][l] += j2 * j2; acc[22][l] += j2 * j3; acc[23][l] += j2 * j4; acc[24][l] += j2 * j5;
+      acc[25][l] += j2 * j6;
+      acc[26][l] += j3 * j3; acc[27][l] += j3 * j4; acc[28][l] += j3 * j5; acc[29][l] += j3 * j6;
+      acc[30][l] += j4 * j4; acc[31][l] += j4 * j5; acc[32][l] += j4 * j6;
+      acc[33][l] += j5 * j5; acc[34][l] += j5 * j6;
+      acc[35][l] += j6 * j6;
+    }
   }
-}
-
-// Normal equations J^T J and J^T r at the parameters of the last Cost().
-void NormalEquations(Window* w, const Params& p, Eigen::Matrix<double, kNumParams, kNumParams>* jtj,
-                     Params* jtr) {
-  const int n = w->Size();
-  JacobianKernel(n, std::cos(p[2]), std::sin(p[2]), std::cos(p[3]), std::sin(p[3]), p[5], p[6],
-                 w->f1.data(), w->f2.data(), w->g1.data(), w->g2.data(), w->d1.data(), w->d2.data(),
-                 w->q1.data(), w->q2.data(), &w->jac[0], &w->jac[n], &w->jac[2 * n], &w->jac[3 * n],
-                 &w->jac[4 * n], &w->jac[5 * n], &w->jac[6 * n]);
-  const double* j0 = w->jac.data();
-  // The upper triangle by column dot products (Eigen's vectorised reductions;
-  // a general matrix product costs more at these sizes), mirrored.
-  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kNumParams>> jm(j0, n, kNumParams);
-  const Eigen::Map<const Eigen::VectorXd> rm(w->r.data(), n);
+  double sums[kNumSums];
+  for (int s = 0; s < kNumSums; ++s) {
+    double t = 0.0;
+    for (int l = 0; l < kLanes; ++l) t += acc[s][l];
+    sums[s] = t;
+  }
+  out->cost = sums[0];
+  int s = 1;
+  for (int u = 0; u < kNumParams; ++u) out->jtr[u] = sums[s++];
   for (int u = 0; u < kNumParams; ++u) {
-    (*jtr)[u] = jm.col(u).dot(rm);
     for (int v = u; v < kNumParams; ++v) {
-      const double x = jm.col(u).dot(jm.col(v));
-      (*jtj)(u, v) = x;
-      (*jtj)(v, u) = x;
+      out->jtj(u, v) = sums[s];
+      out->jtj(v, u) = sums[s++];
     }
   }
 }
 
-// Linear least squares for a, b with the other parameters fixed.
-void FitAmplitude(CornerModel model, Window* w, Params* p) {
+// The lane loops are compiled twice on x86-64: for the baseline (SSE2, 4
+// floats per instruction) and for AVX2 (8), chosen once by the CPU. Without
+// FMA both compute the same numbers.
+#if defined(__GNUC__) && defined(__x86_64__)
+#define RIGCAL_AVX2_DISPATCH 1
+#endif
+
+bool UseAvx2() {
+#ifdef RIGCAL_AVX2_DISPATCH
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+#else
+  return false;
+#endif
+}
+
+template <CornerModel kModel>
+void EvaluateBaseline(const Window& w, const Params& p, Normal* out) {
+  EvaluateBody<kModel>(w, p, out);
+}
+
+#ifdef RIGCAL_AVX2_DISPATCH
+template <CornerModel kModel>
+__attribute__((target("avx2"))) void EvaluateAvx2(const Window& w, const Params& p, Normal* out) {
+  EvaluateBody<kModel>(w, p, out);
+}
+#endif
+
+void Evaluate(CornerModel model, const Window& w, const Params& p, Normal* out) {
+#ifdef RIGCAL_AVX2_DISPATCH
+  if (UseAvx2()) {
+    if (model == CornerModel::kXJunction) {
+      EvaluateAvx2<CornerModel::kXJunction>(w, p, out);
+    } else {
+      EvaluateAvx2<CornerModel::kLCorner>(w, p, out);
+    }
+    return;
+  }
+#endif
   if (model == CornerModel::kXJunction) {
-    Profiles<CornerModel::kXJunction>(w, *p);
+    EvaluateBaseline<CornerModel::kXJunction>(w, p, out);
   } else {
-    Profiles<CornerModel::kLCorner>(w, *p);
+    EvaluateBaseline<CornerModel::kLCorner>(w, p, out);
   }
-  double n = 0, sf = 0, sff = 0, sv = 0, sfv = 0;
-  for (int i = 0; i < w->Size(); ++i) {
-    const double f = w->f1[i] * w->f2[i];
-    n += 1;
-    sf += f;
-    sff += f * f;
-    sv += w->value[i];
-    sfv += f * w->value[i];
-  }
+}
+
+// Linear least squares for a, b with the other parameters fixed, from the
+// sums at p (residuals r = a + b f - v, with j4 = 1 and j5 = f).
+void FitAmplitude(const Normal& nq, Params* p) {
+  const double n = nq.jtj(4, 4), sf = nq.jtj(4, 5), sff = nq.jtj(5, 5);
+  const double a = (*p)[4], b = (*p)[5];
+  // sum v = a n + b sf - sum r, sum f v = a sf + b sff - sum f r.
+  const double sv = a * n + b * sf - nq.jtr[4], sfv = a * sf + b * sff - nq.jtr[5];
   const double det = n * sff - sf * sf;
   if (std::abs(det) < 1e-9) {
     (*p)[4] = sv / std::max(n, 1.0);
@@ -257,29 +305,55 @@ void FitAmplitude(CornerModel model, Window* w, Params* p) {
   (*p)[4] = (sv - (*p)[5] * sf) / n;
 }
 
-// Levenberg-Marquardt on one window; returns the final cost, fills the
-// unscaled covariance of (cx, cy).
+// Solves (A) x = rhs for a symmetric positive definite 7x7 A by Cholesky;
+// false when A is not positive definite.
+bool SolveSpd(const Matrix7& a, const Params& rhs, Params* x, Matrix7* l_out = nullptr) {
+  Matrix7 l = Matrix7::Zero();
+  for (int j = 0; j < kNumParams; ++j) {
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
+    if (!(d > 1e-300)) return false;
+    const double ljj = std::sqrt(d);
+    l(j, j) = ljj;
+    for (int i = j + 1; i < kNumParams; ++i) {
+      double s = a(i, j);
+      for (int k = 0; k < j; ++k) s -= l(i, k) * l(j, k);
+      l(i, j) = s / ljj;
+    }
+  }
+  Params y;
+  for (int i = 0; i < kNumParams; ++i) {
+    double s = rhs[i];
+    for (int k = 0; k < i; ++k) s -= l(i, k) * y[k];
+    y[i] = s / l(i, i);
+  }
+  for (int i = kNumParams - 1; i >= 0; --i) {
+    double s = y[i];
+    for (int k = i + 1; k < kNumParams; ++k) s -= l(k, i) * (*x)[k];
+    (*x)[i] = s / l(i, i);
+  }
+  if (l_out) *l_out = l;
+  return x->allFinite();
+}
+
+// Levenberg-Marquardt on one window from p with its sums `nq` (updated to
+// the final parameters); returns false when a step fails numerically.
 //
 // `coarse`: stop once a step moves the corner less than 0.02 px (used before
 // re-centring the window, whose fit then converges fully).
-double Solve(CornerModel model, Window* w, int max_iterations, bool coarse, Params* p,
-             Eigen::Matrix2d* cov_unscaled, bool* ok) {
+bool Solve(CornerModel model, const Window& w, int max_iterations, bool coarse, Params* p, Normal* nq) {
   const double move_tol = coarse ? 2e-2 : 2e-3, rel_tol = coarse ? 1e-2 : 1e-4;
-  Eigen::Matrix<double, kNumParams, kNumParams> jtj;
-  Params jtr;
-  double cost = Cost(model, w, *p);
-  NormalEquations(w, *p, &jtj, &jtr);
   double lambda = 1e-3;
-  *ok = true;
+  Normal trial;
   for (int it = 0; it < max_iterations; ++it) {
-    bool improved = false;
+    bool improved = false, converged = false;
     for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-      Eigen::Matrix<double, kNumParams, kNumParams> a = jtj;
-      a.diagonal() += lambda * jtj.diagonal().cwiseMax(1e-9);
-      const Params step = a.ldlt().solve(-jtr);
-      if (!step.allFinite()) {
-        *ok = false;
-        return cost;
+      Matrix7 a = nq->jtj;
+      a.diagonal() += lambda * nq->jtj.diagonal().cwiseMax(1e-9);
+      Params step;
+      if (!SolveSpd(a, -nq->jtr, &step)) {
+        lambda *= 5.0;
+        continue;
       }
       Params candidate = *p + step;
       // Edge sharpness bounds: an edge is never sharper than the pixel's own
@@ -288,34 +362,27 @@ double Solve(CornerModel model, Window* w, int max_iterations, bool coarse, Para
       // Without the bound a sharp axis-aligned edge leaves k and the
       // position confounded (one row of mixed pixels).
       candidate[6] = std::clamp(candidate[6], 0.05, kMaxSharpness);
-      // The normal equations only for an accepted step.
-      const double new_cost = Cost(model, w, candidate);
-      if (new_cost < cost) {
-        const double moved = step.head<2>().norm();
-        const double rel = (cost - new_cost) / std::max(cost, 1e-12);
+      Evaluate(model, w, candidate, &trial);
+      const double moved = step.head<2>().norm();
+      if (trial.cost < nq->cost) {
+        const double rel = (nq->cost - trial.cost) / std::max(nq->cost, 1e-12);
         *p = candidate;
-        cost = new_cost;
+        *nq = trial;
         lambda = std::max(lambda / 3.0, 1e-7);
         improved = true;
-        if (moved < move_tol && rel < rel_tol) {
-          // Converged: the normal equations of the previous point (at most
-          // move_tol away) serve for the covariance.
-          it = max_iterations;
-        } else {
-          NormalEquations(w, *p, &jtj, &jtr);
-        }
+        converged = moved < move_tol && rel < rel_tol;
+      } else if (moved < move_tol) {
+        // A step this small that does not lower the cost: at the minimum, to
+        // the precision of the single-precision sums.
+        converged = true;
+        break;
       } else {
         lambda *= 5.0;
       }
     }
-    if (!improved) break;
+    if (!improved || converged) break;
   }
-  if (coarse) return cost;
-  Eigen::Matrix<double, kNumParams, kNumParams> inv =
-      jtj.ldlt().solve(Eigen::Matrix<double, kNumParams, kNumParams>::Identity());
-  *cov_unscaled = inv.topLeftCorner<2, 2>();
-  if (!cov_unscaled->allFinite()) *ok = false;
-  return cost;
+  return p->allFinite();
 }
 
 double NormalAngle(const Eigen::Vector2d& edge_dir) {
@@ -391,31 +458,47 @@ CornerRefinementResult RefineCorner(const cv::Mat& gray, const Eigen::Vector2d& 
   }
   const double max_shift = options.max_shift_fraction * std::max(shape.half_width, 0.75);
   Eigen::Vector2d centre = initial;
-  Window window;
-  Eigen::Matrix2d cov_unscaled;
-  double cost = 0.0;
-  bool ok = false;
+  thread_local Window window;  // reused: no allocation per corner
+  Normal nq;
   // Pass 0 fits coarsely around the initial estimate; when the corner moved
   // more than recenter_threshold_px the window is re-centred on it and pass 1
   // fits to convergence there, else pass 0's fit converges in place.
   for (int pass = 0; pass < 2; ++pass) {
     if (!CollectWindow(gray, centre, shape, &window)) return result;
-    FitAmplitude(options.model, &window, &p);
-    cost = Solve(options.model, &window, options.max_iterations, pass == 0, &p, &cov_unscaled, &ok);
-    if (!ok || !p.allFinite()) return result;
+    if (pass == 0) {
+      // a, b by linear least squares, from the sums at a = 0, b = 1; then the
+      // sums afresh (the update of the sums would cancel badly from there).
+      p[4] = 0.0;
+      p[5] = 1.0;
+      Evaluate(options.model, window, p, &nq);
+      FitAmplitude(nq, &p);
+    }
+    Evaluate(options.model, window, p, &nq);
+    if (!Solve(options.model, window, options.max_iterations, pass == 0, &p, &nq)) return result;
     if (pass == 1) break;
     const Eigen::Vector2d shift(p[0], p[1]);
     if (shift.norm() <= options.recenter_threshold_px || (centre + shift - initial).norm() > max_shift) {
-      cost = Solve(options.model, &window, options.max_iterations, false, &p, &cov_unscaled, &ok);
-      if (!ok || !p.allFinite()) return result;
+      if (!Solve(options.model, window, options.max_iterations, false, &p, &nq)) return result;
       break;
     }
     centre += shift;
     p[0] = 0.0;
     p[1] = 0.0;
   }
+  const double cost = nq.cost;
+  Matrix7 l;
+  Params unused;
+  if (!SolveSpd(nq.jtj, Params::Zero(), &unused, &l)) return result;
+  // (J^T J)^-1's top-left 2x2 from the Cholesky factor: columns 0, 1 of L^-T L^-1.
+  Eigen::Matrix2d cov_unscaled;
+  {
+    const Matrix7 linv = l.triangularView<Eigen::Lower>().solve(Matrix7::Identity());
+    const Matrix7 inv = linv.transpose() * linv;
+    cov_unscaled = inv.topLeftCorner<2, 2>();
+  }
+  if (!cov_unscaled.allFinite()) return result;
   const Eigen::Vector2d pixel = centre + Eigen::Vector2d(p[0], p[1]);
-  const int n = window.Size();
+  const int n = window.size;
   const double contrast = std::abs(2.0 * p[5]);
   const double rms = std::sqrt(cost / n);
   result.contrast = contrast;
@@ -436,6 +519,351 @@ CornerRefinementResult RefineCorner(const cv::Mat& gray, const Eigen::Vector2d& 
   result.ok = true;
   result.pixel = pixel;
   result.sigma_px = std::sqrt(var);
+  return result;
+}
+
+// ---------------------------------------------------------------------------
+// Edge refinement of a dark quadrilateral's corners.
+
+namespace {
+
+constexpr int kEdgeParams = 6;  // t0, t1, t2, A, B, blur
+using EdgeParams = Eigen::Matrix<double, kEdgeParams, 1>;
+using EdgeMatrix = Eigen::Matrix<double, kEdgeParams, kEdgeParams>;
+
+// min(a, b) for a, b >= 0 on the bit patterns (unsigned order = float
+// order for non-negative floats; an integer comparison vectorises).
+RIGCAL_ALWAYS_INLINE float MinNonNegative(float a, float b) {
+  uint32_t ia, ib;
+  std::memcpy(&ia, &a, sizeof ia);
+  std::memcpy(&ib, &b, sizeof ib);
+  const uint32_t m = ia < ib ? ia : ib;
+  float out;
+  std::memcpy(&out, &m, sizeof out);
+  return out;
+}
+
+// The first and second antiderivatives of the standard normal CDF at x,
+// branch-free in single precision: Psi1(x) = x Phi(x) + phi(x),
+// Psi2(x) = ((x^2 + 1) Phi(x) + x phi(x)) / 2. For x > 0 from x's mirror
+// image (Psi1(x) = x + Psi1(-x), Psi2(x) = (x^2 + 1) / 2 - Psi2(-x)), so
+// that the approximated parts stay small. Phi by Abramowitz & Stegun
+// 26.2.17 (absolute error < 7.5e-8); |x| capped at 12.6 inside the
+// exponential (phi(12.6) ~ 1e-35, no denormals).
+RIGCAL_ALWAYS_INLINE void NormalAntiderivatives(float x, float* psi1, float* psi2) {
+  const float ax = std::fabs(x), y = -ax;
+  const float axc = MinNonNegative(ax, 12.6f);
+  const float phi = 0.39894228f * ExpNonPositive(-0.5f * axc * axc);
+  const float t = 1.0f / (1.0f + 0.2316419f * ax);
+  const float cdf =
+      phi * t * (0.319381530f + t * (-0.356563782f + t * (1.781477937f + t * (-1.821255978f + t * 1.330274429f))));
+  const float p1 = y * cdf + phi;
+  const float p2 = 0.5f * ((ax * ax + 1.0f) * cdf + y * phi);
+  const float pos = 0.5f * (x + ax);               // max(x, 0), exact
+  const float up = 0.5f + std::copysign(0.5f, x);  // 1 for x >= +0, else 0
+  *psi1 = p1 + pos;
+  *psi2 = p2 + up * (0.5f * (x * x + 1.0f) - 2.0f * p2);
+}
+
+// The strip's pixels, padded with zero-mask pixels to a multiple of kLanes.
+struct EdgeStrip {
+  std::vector<float> s, t, value, mask;  // along the side from its start, across (inwards), grey, 1 / 0
+  int size = 0;
+  void Clear() {
+    s.clear();
+    t.clear();
+    value.clear();
+    mask.clear();
+    size = 0;
+  }
+  void Add(double ps, double pt, double v, float m = 1.0f) {
+    s.push_back(static_cast<float>(ps));
+    t.push_back(static_cast<float>(pt));
+    value.push_back(static_cast<float>(v));
+    mask.push_back(m);
+  }
+  void Pad() {
+    size = static_cast<int>(mask.size());
+    while (mask.size() % kLanes != 0) Add(0, 0, 0, 0.0f);
+  }
+};
+
+struct EdgeFit {
+  bool ok = false;
+  EdgeParams q = EdgeParams::Zero();
+  EdgeMatrix cov = EdgeMatrix::Zero();  // of q, noise variance included
+};
+
+constexpr int kEdgeSums = 1 + kEdgeParams + kEdgeParams * (kEdgeParams + 1) / 2;
+
+// Residuals r = A + B P(d) - value with d = t - t0 - t1 s - t2 s^2 / L, P
+// the step seen through a square pixel (its footprint across the edge: the
+// sum of uniform widths wa = |n_x|, wb = |n_y|) and a Gaussian of std
+// sigma, i.e. sigma^2 / (wa wb) times the fourth difference of Psi2 at
+// (d +- (wa +- wb) / 2) / sigma; its Jacobian and sums, per lane as Evaluate.
+RIGCAL_ALWAYS_INLINE double EdgeNormalBody(const EdgeStrip& w, double length, double wa, double wb,
+                                           const EdgeParams& q, EdgeMatrix* jtj, EdgeParams* jtr) {
+  const float t0 = static_cast<float>(q[0]), t1 = static_cast<float>(q[1]), t2 = static_cast<float>(q[2]);
+  const float a = static_cast<float>(q[3]), b = static_cast<float>(q[4]), sigma = static_cast<float>(q[5]);
+  const float inv_len = static_cast<float>(1.0 / length), inv_sigma = 1.0f / sigma;
+  const float c0 = static_cast<float>(0.5 * (wa + wb)), c1 = static_cast<float>(0.5 * (wa - wb));
+  const float norm = static_cast<float>(1.0 / (wa * wb));
+  alignas(32) float acc[kEdgeSums][kLanes] = {};
+  const int n = static_cast<int>(w.mask.size());
+  const float* __restrict ps = w.s.data();
+  const float* __restrict pt = w.t.data();
+  const float* __restrict value = w.value.data();
+  const float* __restrict mask = w.mask.data();
+  for (int i = 0; i < n; i += kLanes) {
+    for (int l = 0; l < kLanes; ++l) {
+      const float m = mask[i + l], s = ps[i + l], s2 = s * s * inv_len;
+      const float d = pt[i + l] - t0 - t1 * s - t2 * s2;
+      const float x0 = (d + c0) * inv_sigma, x1 = (d + c1) * inv_sigma;
+      const float x2 = (d - c1) * inv_sigma, x3 = (d - c0) * inv_sigma;
+      float a0, b0, a1, b1, a2, b2, a3, b3;
+      NormalAntiderivatives(x0, &a0, &b0);
+      NormalAntiderivatives(x1, &a1, &b1);
+      NormalAntiderivatives(x2, &a2, &b2);
+      NormalAntiderivatives(x3, &a3, &b3);
+      const float sum1 = a0 - a1 - a2 + a3, sum2 = b0 - b1 - b2 + b3;
+      const float sumx1 = x0 * a0 - x1 * a1 - x2 * a2 + x3 * a3;
+      const float p = sigma * sigma * norm * sum2;
+      const float dp = sigma * norm * sum1;
+      const float dps = sigma * norm * (2.0f * sum2 - sumx1);
+      const float r = m * (a + b * p - value[i + l]);
+      const float bdp = m * b * dp;
+      const float j0 = -bdp, j1 = -bdp * s, j2 = -bdp * s2, j3 = m, j4 = m * p, j5 = m * b * dps;
+      acc[0][l] += r * r;
+      acc[1][l] += j0 * r;
+      acc[2][l] += j1 * r;
+      acc[3][l] += j2 * r;
+      acc[4][l] += j3 * r;
+      acc[5][l] += j4 * r;
+      acc[6][l] += j5 * r;
+      acc[7][l] += j0 * j0; acc[8][l] += j0 * j1; acc[9][l] += j0 * j2; acc[10][l] += j0 * j3;
+      acc[11][l] += j0 * j4; acc[12][l] += j0 * j5;
+      acc[13][l] += j1 * j1; acc[14][l] += j1 * j2; acc[15][l] += j1 * j3; acc[16][l] += j1 * j4;
+      acc[17][l] += j1 * j5;
+      acc[18][l] += j2 * j2; acc[19][l] += j2 * j3; acc[20][l] += j2 * j4; acc[21][l] += j2 * j5;
+      acc[22][l] += j3 * j3; acc[23][l] += j3 * j4; acc[24][l] += j3 * j5;
+      acc[25][l] += j4 * j4; acc[26][l] += j4 * j5;
+      acc[27][l] += j5 * j5;
+    }
+  }
+  double sums[kEdgeSums];
+  for (int k = 0; k < kEdgeSums; ++k) {
+    double t = 0.0;
+    for (int l = 0; l < kLanes; ++l) t += acc[k][l];
+    sums[k] = t;
+  }
+  int k = 1;
+  for (int u = 0; u < kEdgeParams; ++u) (*jtr)[u] = sums[k++];
+  for (int u = 0; u < kEdgeParams; ++u) {
+    for (int v = u; v < kEdgeParams; ++v) {
+      (*jtj)(u, v) = sums[k];
+      (*jtj)(v, u) = sums[k++];
+    }
+  }
+  return sums[0];
+}
+
+double EdgeNormalBaseline(const EdgeStrip& w, double length, double wa, double wb, const EdgeParams& q,
+                          EdgeMatrix* jtj, EdgeParams* jtr) {
+  return EdgeNormalBody(w, length, wa, wb, q, jtj, jtr);
+}
+
+#ifdef RIGCAL_AVX2_DISPATCH
+__attribute__((target("avx2"))) double EdgeNormalAvx2(const EdgeStrip& w, double length, double wa, double wb,
+                                                      const EdgeParams& q, EdgeMatrix* jtj, EdgeParams* jtr) {
+  return EdgeNormalBody(w, length, wa, wb, q, jtj, jtr);
+}
+#endif
+
+double EdgeNormal(const EdgeStrip& w, double length, double wa, double wb, const EdgeParams& q, EdgeMatrix* jtj,
+                  EdgeParams* jtr) {
+#ifdef RIGCAL_AVX2_DISPATCH
+  if (UseAvx2()) return EdgeNormalAvx2(w, length, wa, wb, q, jtj, jtr);
+#endif
+  return EdgeNormalBaseline(w, length, wa, wb, q, jtj, jtr);
+}
+
+EdgeFit FitEdge(const EdgeStrip& strip, double length, const Eigen::Vector2d& normal, const QuadEdgeRefinementOptions& o) {
+  EdgeFit fit;
+  const int n = strip.size;
+  if (n < 3 * kEdgeParams) return fit;
+  const double wa = std::max(std::abs(normal.x()), 0.1), wb = std::max(std::abs(normal.y()), 0.1);
+  EdgeParams q;
+  q << 0.0, 0.0, 0.0, 0.0, 1.0, 0.7;
+  EdgeMatrix jtj, trial_jtj;
+  EdgeParams jtr, trial_jtr;
+  // A, B by linear least squares at the initial line, from the sums at
+  // A = 0, B = 1 (sum r = sum P - sum v, sum P r = sum P^2 - sum P v).
+  {
+    EdgeNormal(strip, length, wa, wb, q, &jtj, &jtr);
+    const double sp = jtj(3, 4), spp = jtj(4, 4);
+    const double sv = sp - jtr[3], spv = spp - jtr[4];
+    const double det = n * spp - sp * sp;
+    if (!(std::abs(det) > 1e-9)) return fit;
+    q[4] = (n * spv - sp * sv) / det;
+    q[3] = (sv - q[4] * sp) / n;
+  }
+  double cost = EdgeNormal(strip, length, wa, wb, q, &jtj, &jtr);
+  double lambda = 1e-3;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    bool improved = false, converged = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      EdgeMatrix a = jtj;
+      a.diagonal() += lambda * jtj.diagonal().cwiseMax(1e-9);
+      const EdgeParams step = a.ldlt().solve(-jtr);
+      if (!step.allFinite()) return fit;
+      EdgeParams candidate = q + step;
+      candidate[5] = std::clamp(candidate[5], 0.05, 3.0);
+      const double new_cost = EdgeNormal(strip, length, wa, wb, candidate, &trial_jtj, &trial_jtr);
+      const bool tiny = std::abs(step[0]) < 1e-3 && std::abs(step[1]) * length < 1e-3 &&
+                        std::abs(step[2]) * length < 1e-3;
+      if (new_cost < cost) {
+        converged = tiny;
+        q = candidate;
+        cost = new_cost;
+        jtj = trial_jtj;
+        jtr = trial_jtr;
+        lambda = std::max(lambda / 3.0, 1e-7);
+        improved = true;
+      } else if (tiny) {
+        converged = true;  // at the minimum to the sums' precision
+        break;
+      } else {
+        lambda *= 5.0;
+      }
+    }
+    if (!improved || converged) break;
+  }
+  if (!q.allFinite() || std::abs(q[4]) < o.min_contrast) return fit;
+  const EdgeMatrix inv = jtj.ldlt().solve(EdgeMatrix::Identity());
+  if (!inv.allFinite()) return fit;
+  fit.cov = inv * (cost / std::max(n - kEdgeParams, 1));
+  fit.q = q;
+  fit.ok = true;
+  return fit;
+}
+
+}  // namespace
+
+void QuadEdgeRefinementOptions::Check() const {
+  auto fail = [](const char* name, double value, const char* what) {
+    std::ostringstream s;
+    s << "is " << value << "; must be " << what;
+    throw InputError("", std::string("quad_edge_refinement.") + name, s.str());
+  };
+  if (!(border_fraction > 0.0 && border_fraction < 0.5)) fail("border_fraction", border_fraction, "in (0, 0.5)");
+  if (!(min_half_width_px >= 0.5)) fail("min_half_width_px", min_half_width_px, ">= 0.5");
+  if (max_iterations < 1) fail("max_iterations", max_iterations, ">= 1");
+  if (!(min_contrast >= 0.0)) fail("min_contrast", min_contrast, ">= 0");
+  if (!(max_shift_px > 0.0)) fail("max_shift_px", max_shift_px, "> 0");
+}
+
+QuadEdgeRefinementResult RefineQuadByEdges(const cv::Mat& gray, const std::array<Eigen::Vector2d, 4>& corners,
+                                           const QuadEdgeRefinementOptions& options) {
+  RIGCAL_CHECK(gray.type() == CV_8UC1) << "RefineQuadByEdges needs an 8-bit grey image";
+  QuadEdgeRefinementResult result;
+  result.corners = corners;
+  for (const auto& c : corners)
+    if (!c.allFinite()) return result;
+  const Eigen::Vector2d centroid = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+  // Side k runs from corner k to corner k + 1; per side its frame (origin,
+  // unit direction u, unit normal n into the quadrilateral) and fit.
+  std::array<Eigen::Vector2d, 4> origin, u, nrm;
+  std::array<double, 4> length;
+  std::array<EdgeFit, 4> fits;
+  EdgeStrip strip;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = corners[k], b = corners[(k + 1) % 4];
+    length[k] = (b - a).norm();
+    if (!(length[k] > 1.0)) return result;
+    origin[k] = a;
+    u[k] = (b - a) / length[k];
+    nrm[k] = Eigen::Vector2d(-u[k].y(), u[k].x());
+    if (nrm[k].dot(centroid - a) < 0) nrm[k] = -nrm[k];
+  }
+  for (int k = 0; k < 4; ++k) {
+    // The dark border's width across side k, from the neighbouring sides.
+    const Eigen::Vector2d prev = corners[(k + 3) % 4] - corners[k];
+    const Eigen::Vector2d next = corners[(k + 2) % 4] - corners[(k + 1) % 4];
+    const double across = std::min(std::abs(nrm[k].dot(prev)), std::abs(nrm[k].dot(next)));
+    const double w = std::max(options.min_half_width_px, 0.5 * options.border_fraction * across);
+    const double margin = w + 1.5;
+    const double s0 = margin, s1 = length[k] - margin;
+    if (s1 - s0 < 4.0) continue;
+    strip.Clear();
+    const Eigen::Vector2d p0 = origin[k] + s0 * u[k], p1 = origin[k] + s1 * u[k];
+    const int x0 = static_cast<int>(std::floor(std::min(p0.x(), p1.x()) - w - 1));
+    const int x1 = static_cast<int>(std::ceil(std::max(p0.x(), p1.x()) + w + 1));
+    const int y0 = static_cast<int>(std::floor(std::min(p0.y(), p1.y()) - w - 1));
+    const int y1 = static_cast<int>(std::ceil(std::max(p0.y(), p1.y()) + w + 1));
+    if (x0 < 0 || y0 < 0 || x1 >= gray.cols || y1 >= gray.rows) continue;
+    for (int y = y0; y <= y1; ++y) {
+      const uint8_t* row = gray.ptr<uint8_t>(y);
+      for (int x = x0; x <= x1; ++x) {
+        const Eigen::Vector2d d(x - origin[k].x(), y - origin[k].y());
+        const double s = d.dot(u[k]), t = d.dot(nrm[k]);
+        if (s < s0 || s > s1 || std::abs(t) > w) continue;
+        strip.Add(s, t, row[x]);
+      }
+    }
+    strip.Pad();
+    fits[k] = FitEdge(strip, length[k], nrm[k], options);
+  }
+  // Corner k: where side k - 1 (at its end) meets side k (at its start).
+  // Each side's curve near a corner is replaced by its tangent there; the
+  // tangent points are refined twice at the intersection's abscissae.
+  for (int k = 0; k < 4; ++k) {
+    const int a = (k + 3) % 4, b = k;
+    if (!fits[a].ok || !fits[b].ok) continue;
+    double sa = length[a], sb = 0.0;
+    Eigen::Vector2d x = corners[k];
+    Eigen::Matrix2d nmat;
+    Eigen::Vector2d off;
+    Eigen::Matrix<double, 1, kEdgeParams> ga, gb;
+    bool ok = true;
+    for (int iter = 0; iter < 3 && ok; ++iter) {
+      auto line = [&](int side, double s, Eigen::Vector2d* normal, double* offset,
+                      Eigen::Matrix<double, 1, kEdgeParams>* grad) {
+        const EdgeParams& q = fits[side].q;
+        const double l = length[side];
+        const double t = q[0] + q[1] * s + q[2] * s * s / l, slope = q[1] + 2.0 * q[2] * s / l;
+        const Eigen::Vector2d point = origin[side] + s * u[side] + t * nrm[side];
+        const Eigen::Vector2d dir = (u[side] + slope * nrm[side]).normalized();
+        *normal = Eigen::Vector2d(-dir.y(), dir.x());
+        *offset = normal->dot(point);
+        // d offset / d (t0, t1, t2) at fixed s (the line moves along nrm).
+        const double dn = normal->dot(nrm[side]);
+        *grad << dn, dn * s, dn * s * s / l, 0.0, 0.0, 0.0;
+      };
+      Eigen::Vector2d na, nb;
+      double oa, ob;
+      line(a, sa, &na, &oa, &ga);
+      line(b, sb, &nb, &ob, &gb);
+      nmat.row(0) = na.transpose();
+      nmat.row(1) = nb.transpose();
+      off << oa, ob;
+      if (std::abs(nmat.determinant()) < 0.05) {
+        ok = false;
+        break;
+      }
+      x = nmat.inverse() * off;
+      sa = (x - origin[a]).dot(u[a]);
+      sb = (x - origin[b]).dot(u[b]);
+    }
+    if (!ok || !x.allFinite() || (x - corners[k]).norm() > options.max_shift_px) continue;
+    const double va = (ga * fits[a].cov * ga.transpose())(0, 0), vb = (gb * fits[b].cov * gb.transpose())(0, 0);
+    const Eigen::Matrix2d ninv = nmat.inverse();
+    const Eigen::Matrix2d cov = ninv * Eigen::Vector2d(va, vb).asDiagonal() * ninv.transpose();
+    const double var = 0.5 * cov.trace();
+    if (!(var >= 0.0) || !std::isfinite(var)) continue;
+    result.ok[k] = true;
+    result.corners[k] = x;
+    result.sigma_px[k] = std::sqrt(var);
+  }
   return result;
 }
 

@@ -2,49 +2,71 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 namespace rigcal::internal {
 namespace {
 
-// Binary mask (255 = dark) from per-tile min/max over 3x3 tiles.
+// Binary mask (255 = dark) from per-tile min/max over 3x3 tiles. Written as
+// loops along rows of bytes, which the compiler vectorises.
 cv::Mat DarkMask(const cv::Mat& gray, const QuadOptions& o) {
   const int ts = o.tile_size;
-  const int tw = (gray.cols + ts - 1) / ts, th = (gray.rows + ts - 1) / ts;
+  const int cols = gray.cols, rows = gray.rows;
+  const int tw = (cols + ts - 1) / ts, th = (rows + ts - 1) / ts;
   cv::Mat tmin(th, tw, CV_8U), tmax(th, tw, CV_8U);
+  std::vector<uint8_t> col_lo(cols), col_hi(cols), thr(cols);
   for (int ty = 0; ty < th; ++ty) {
-    for (int tx = 0; tx < tw; ++tx) {
-      uint8_t lo = 255, hi = 0;
-      const int y1 = std::min(gray.rows, (ty + 1) * ts), x1 = std::min(gray.cols, (tx + 1) * ts);
-      for (int y = ty * ts; y < y1; ++y) {
-        const uint8_t* row = gray.ptr<uint8_t>(y);
-        for (int x = tx * ts; x < x1; ++x) {
-          lo = std::min(lo, row[x]);
-          hi = std::max(hi, row[x]);
-        }
+    // Min / max down each column of the tile row, then across each tile.
+    const int y0 = ty * ts, y1 = std::min(rows, y0 + ts);
+    std::copy_n(gray.ptr<uint8_t>(y0), cols, col_lo.begin());
+    std::copy_n(gray.ptr<uint8_t>(y0), cols, col_hi.begin());
+    for (int y = y0 + 1; y < y1; ++y) {
+      const uint8_t* __restrict row = gray.ptr<uint8_t>(y);
+      uint8_t* __restrict lo = col_lo.data();
+      uint8_t* __restrict hi = col_hi.data();
+      for (int x = 0; x < cols; ++x) {
+        lo[x] = std::min(lo[x], row[x]);
+        hi[x] = std::max(hi[x], row[x]);
       }
-      tmin.at<uint8_t>(ty, tx) = lo;
-      tmax.at<uint8_t>(ty, tx) = hi;
+    }
+    uint8_t* tlo = tmin.ptr<uint8_t>(ty);
+    uint8_t* thi = tmax.ptr<uint8_t>(ty);
+    for (int tx = 0; tx < tw; ++tx) {
+      const int x0 = tx * ts, x1 = std::min(cols, x0 + ts);
+      uint8_t l = 255, h = 0;
+      for (int x = x0; x < x1; ++x) {
+        l = std::min(l, col_lo[x]);
+        h = std::max(h, col_hi[x]);
+      }
+      tlo[tx] = l;
+      thi[tx] = h;
     }
   }
   const cv::Mat kernel = cv::Mat::ones(3, 3, CV_8U);
   cv::erode(tmin, tmin, kernel);
   cv::dilate(tmax, tmax, kernel);
   cv::Mat mask(gray.size(), CV_8U);
-  for (int y = 0; y < gray.rows; ++y) {
-    const uint8_t* row = gray.ptr<uint8_t>(y);
-    const uint8_t* lo = tmin.ptr<uint8_t>(y / ts);
-    const uint8_t* hi = tmax.ptr<uint8_t>(y / ts);
-    uint8_t* out = mask.ptr<uint8_t>(y);
+  std::vector<uint8_t> tile_thr(tw);
+  std::vector<int> tile_of(cols);
+  for (int x = 0; x < cols; ++x) tile_of[x] = x / ts;
+  for (int ty = 0; ty < th; ++ty) {
+    // Per column: dark when 2 g < lo + hi, i.e. g < (lo + hi + 1) / 2; 0
+    // (never) where the tiles' contrast is too low.
+    const uint8_t* lo = tmin.ptr<uint8_t>(ty);
+    const uint8_t* hi = tmax.ptr<uint8_t>(ty);
     for (int tx = 0; tx < tw; ++tx) {
       const int l = lo[tx], h = hi[tx];
-      const int x1 = std::min(gray.cols, (tx + 1) * ts);
-      if (h - l < o.min_contrast) {
-        for (int x = tx * ts; x < x1; ++x) out[x] = 0;
-        continue;
-      }
-      for (int x = tx * ts; x < x1; ++x) out[x] = 2 * row[x] < l + h ? 255 : 0;
+      tile_thr[tx] = h - l < o.min_contrast ? 0 : static_cast<uint8_t>((l + h + 1) / 2);
+    }
+    for (int x = 0; x < cols; ++x) thr[x] = tile_thr[tile_of[x]];
+    const int y0 = ty * ts, y1 = std::min(rows, y0 + ts);
+    for (int y = y0; y < y1; ++y) {
+      const uint8_t* __restrict row = gray.ptr<uint8_t>(y);
+      const uint8_t* __restrict t = thr.data();
+      uint8_t* __restrict out = mask.ptr<uint8_t>(y);
+      for (int x = 0; x < cols; ++x) out[x] = row[x] < t[x] ? 255 : 0;
     }
   }
   return mask;

@@ -90,7 +90,20 @@ TagDecodeResult DecodeTag(const cv::Mat& gray, const std::array<Eigen::Vector2d,
   for (double v : white) bad += v < threshold;
   if (bad > static_cast<int>(0.1 * (black.size() + white.size()))) return best;
 
+  // Sharpen the data cells against blur (as apriltag 3's decode_sharpening):
+  // on small tags a lone cell takes much of its neighbours' level.
+  constexpr double kSharpening = 0.25;
+  std::vector<double> sharp(cell);
+  for (int j = border_bits; j < w - border_bits; ++j) {
+    for (int i = border_bits; i < w - border_bits; ++i) {
+      const double lap = 4 * cell[j * w + i] - cell[j * w + i - 1] - cell[j * w + i + 1] -
+                         cell[(j - 1) * w + i] - cell[(j + 1) * w + i];
+      sharp[j * w + i] = cell[j * w + i] + kSharpening * lap;
+    }
+  }
   const int num_rotations = expected_code >= 0 ? 1 : 4;
+  uint64_t words[4];
+  double margins[4];
   for (int rotation = 0; rotation < num_rotations; ++rotation) {
     uint64_t word = 0;
     double margin = 0.0;
@@ -103,25 +116,48 @@ TagDecodeResult DecodeTag(const cv::Mat& gray, const std::array<Eigen::Vector2d,
         i = ni;
         j = nj;
       }
-      const double v = cell[j * w + i];
+      const double v = sharp[j * w + i];
       word = (word << 1) | (v > threshold ? 1u : 0u);
       margin += std::abs(v - threshold);
     }
-    margin /= codes.NumBits() * contrast;
+    words[rotation] = word;
+    margins[rotation] = margin / (codes.NumBits() * contrast);
+  }
+  auto take = [&](int rotation, int id, int hamming) {
+    best.code_index = id;
+    best.hamming = hamming;
+    best.rotation = rotation;
+    best.contrast = contrast;
+    best.margin = margins[rotation];
+  };
+  // tag36h11's codes are >= 11 bits apart, also turned by any quarter turn:
+  // a code within Tag36h11Codes::kUniqueRadius (5) bits of a word is its
+  // nearest, and no other rotation of the word comes as near to any code.
+  if (expected_code < 0) {
+    for (int rotation = 0; rotation < num_rotations; ++rotation) {
+      const int id = codes.Find(words[rotation]);
+      if (id >= 0) {
+        take(rotation, id, 0);
+        best.ok = 0 <= max_hamming;
+        return best;
+      }
+    }
+  }
+  for (int rotation = 0; rotation < num_rotations; ++rotation) {
     int id = -1, hamming = 99;
-    codes.Nearest(word, &id, &hamming);
     if (expected_code >= 0) {
-      const int d = Tag36h11Codes::Hamming(word, codes.Code(expected_code));
-      if (d != hamming) continue;  // another code is nearer
+      hamming = Tag36h11Codes::Hamming(words[rotation], codes.Code(expected_code));
+      if (hamming > Tag36h11Codes::kUniqueRadius) {
+        int nearest = -1, nearest_hamming = 99;
+        codes.Nearest(words[rotation], &nearest, &nearest_hamming);
+        if (nearest_hamming != hamming) continue;  // another code is nearer
+      }
       id = expected_code;
+    } else {
+      codes.Nearest(words[rotation], &id, &hamming);
     }
-    if (hamming < best.hamming) {
-      best.code_index = id;
-      best.hamming = hamming;
-      best.rotation = rotation;
-      best.contrast = contrast;
-      best.margin = margin;
-    }
+    if (hamming < best.hamming) take(rotation, id, hamming);
+    if (best.hamming <= Tag36h11Codes::kUniqueRadius) break;
   }
   best.ok = best.code_index >= 0 && best.hamming <= max_hamming;
   return best;

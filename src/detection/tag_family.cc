@@ -1,5 +1,7 @@
 #include "tag_family.h"
 
+#include <algorithm>
+
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
@@ -24,6 +26,8 @@ Tag36h11Codes::Tag36h11Codes() {
   }
   tag36h11_destroy(family);
   RIGCAL_CHECK_EQ(NumBits(), 36);
+  for (int i = 0; i < NumCodes(); ++i) sorted_.emplace_back(codes_[i], i);
+  std::sort(sorted_.begin(), sorted_.end());
 }
 
 void Tag36h11Codes::Nearest(uint64_t word, int* id, int* hamming) const {
@@ -33,10 +37,16 @@ void Tag36h11Codes::Nearest(uint64_t word, int* id, int* hamming) const {
     if (d < best_d) {
       best_d = d;
       best = i;
+      if (d <= kUniqueRadius) break;  // no other code is as near
     }
   }
   *id = best;
   *hamming = best_d;
+}
+
+int Tag36h11Codes::Find(uint64_t word) const {
+  auto it = std::lower_bound(sorted_.begin(), sorted_.end(), std::make_pair(word, -1));
+  return it != sorted_.end() && it->first == word ? it->second : -1;
 }
 
 void ApriltagDetector::FamilyDeleter::operator()(apriltag_family* family) const {

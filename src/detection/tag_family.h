@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 struct apriltag_family;
@@ -26,8 +27,15 @@ class Tag36h11Codes {
   int BitX(int i) const { return bit_x_[i]; }
   int BitY(int i) const { return bit_y_[i]; }
 
+  // Codes are at least 11 bits apart, also after quarter turns of the tag
+  // (checked for apriltag's tag36h11 table): a code within this distance of
+  // a word is its unique nearest.
+  static constexpr int kUniqueRadius = 5;
+
   // Id of the code nearest `word` in Hamming distance (ties: lowest id).
   void Nearest(uint64_t word, int* id, int* hamming) const;
+  // Id of the code equal to `word`, or -1.
+  int Find(uint64_t word) const;
   static int Hamming(uint64_t a, uint64_t b) {
     // Bit count by SWAR (inlined; __builtin_popcountll is a libgcc call
     // without -mpopcnt, and Nearest() runs it for every code).
@@ -41,6 +49,7 @@ class Tag36h11Codes {
  private:
   Tag36h11Codes();
   std::vector<uint64_t> codes_;
+  std::vector<std::pair<uint64_t, int>> sorted_;  // (code, id) by code
   std::vector<int> bit_x_, bit_y_;
 };
 

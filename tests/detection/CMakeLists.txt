@@ -21,3 +21,23 @@ rigcal_add_test(detection board_detector_test SRCS board_detector_test.cc
 # `rigcal detect`, called as the binary calls it.
 rigcal_add_test(detection detect_command_test SRCS detect_command_test.cc
   DEPS rigcal_cli rigcal_detection rigcal_detection_testing rigcal_io)
+
+# Full renders the AprilGrid test measures on (test_images ships only the
+# first frames of each set): the shared fixtures of tests/CMakeLists.txt for
+# the stereo and non-overlapping sets, and, made here, the fisheye and
+# degenerate-translation sets and two grids of 1-bit-border tags
+# (scenes/aprilgrid_1bit_*.yaml, clean and noisy).
+foreach(set fisheye_aprilgrid degenerate_translation)
+  add_test(NAME detection/render_${set}
+    COMMAND rigcal render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
+            --out ${RIGCAL_RENDERED_DIR}/detection_${set} --force)
+  set_tests_properties(detection/render_${set} PROPERTIES FIXTURES_SETUP detection_rendered_${set})
+endforeach()
+foreach(scene aprilgrid_1bit_clean aprilgrid_1bit_noisy)
+  add_test(NAME detection/render_${scene}
+    COMMAND rigcal render ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.yaml
+            --out ${RIGCAL_RENDERED_DIR}/detection_${scene} --force)
+  set_tests_properties(detection/render_${scene} PROPERTIES FIXTURES_SETUP detection_rendered_${scene})
+endforeach()
+set_tests_properties(detection/aprilgrid_detector_test PROPERTIES FIXTURES_REQUIRED
+  "rendered_stereo_aprilgrid;rendered_nonoverlap_aprilgrid;detection_rendered_fisheye_aprilgrid;detection_rendered_degenerate_translation;detection_rendered_aprilgrid_1bit_clean;detection_rendered_aprilgrid_1bit_noisy")

@@ -99,34 +99,62 @@ TEST(AprilGridDetector, EurocReferenceDetectionsShareTheConvention) {
   EXPECT_GT((px[25] - px[24]).dot(px[28] - px[24]), 0);  // tag 6 corner 0->1 towards tag 7
 }
 
+// A rendered dataset: its full render made by the test fixtures
+// (build/rendered/, see CMakeLists.txt) when present, else the frames
+// test_images ships. "" when neither exists.
+std::string RenderedSet(const std::string& name, const std::string& rendered_name, std::string* which) {
+  const std::string full = std::string(RIGCAL_BINARY_DIR) + "/rendered/" + rendered_name;
+  if (fs::exists(full + "/target.yaml") && fs::exists(full + "/groundtruth/corners.csv")) {
+    *which = "full render";
+    return full;
+  }
+  *which = "shipped frames";
+  return testing::TestImagesDir(name);
+}
+
+// Every image of a rendered set through `detector`, against its truth.
+testing::MatchStats RunRenderedSet(const std::string& dir, const TargetSet& targets,
+                                   const AprilGridDetectorOptions& options) {
+  const testing::CornerTruth truth = testing::ReadCornerTruth(dir + "/groundtruth/corners.csv");
+  AprilGridDetector detector(targets, options);
+  testing::MatchStats stats;
+  for (int cam = 0; fs::exists(dir + "/cam" + std::to_string(cam)); ++cam) {
+    for (const auto& e : fs::directory_iterator(dir + "/cam" + std::to_string(cam))) {
+      const cv::Mat gray = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
+      EXPECT_FALSE(gray.empty()) << e.path();
+      if (gray.empty()) continue;
+      auto it = truth.find({e.path().stem().string(), cam});
+      const std::map<int, Eigen::Vector2d> none;
+      stats.Add(testing::Match(targets, it == truth.end() ? none : it->second, detector.Detect(gray)));
+    }
+  }
+  return stats;
+}
+
 // Rendered datasets (render module, EuRoC-like and fisheye cameras, noise
-// sigma 2-2.5, blur 0.5-0.7): >= 99.5% of the corners of fully visible tags,
-// no wrong ids, RMS well under 0.07 px.
+// sigma 2-2.5, blur 0.5-0.7), all 30 frames when the fixtures made them:
+// >= 99.5% of the corners of fully visible tags in every set, no wrong ids,
+// RMS well under 0.07 px. The fisheye set sweeps the board out to the
+// strongly distorted periphery (before the local homography checks: 97.2%
+// of its 4272 corners).
 TEST(AprilGridDetector, RenderedDatasets) {
   testing::MatchStats total;
   int sets = 0;
   for (const char* name : {"stereo_aprilgrid", "nonoverlap_aprilgrid", "degenerate_translation",
                            "fisheye_aprilgrid"}) {
-    const std::string dir = testing::TestImagesDir(name);
+    std::string which;
+    const std::string rendered = std::string(name) == "stereo_aprilgrid" || std::string(name) == "nonoverlap_aprilgrid"
+                                     ? name
+                                     : std::string("detection_") + name;
+    const std::string dir = RenderedSet(name, rendered, &which);
     if (dir.empty()) continue;
     ++sets;
     const TargetSet targets = ReadTargetYaml(dir + "/target.yaml");
-    const testing::CornerTruth truth = testing::ReadCornerTruth(dir + "/groundtruth/corners.csv");
-    AprilGridDetector detector(targets, AprilGridDetectorOptions());
-    testing::MatchStats set_stats;
-    for (int cam = 0; fs::exists(dir + "/cam" + std::to_string(cam)); ++cam) {
-      for (const auto& e : fs::directory_iterator(dir + "/cam" + std::to_string(cam))) {
-        const cv::Mat gray = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
-        ASSERT_FALSE(gray.empty()) << e.path();
-        auto it = truth.find({e.path().stem().string(), cam});
-        const std::map<int, Eigen::Vector2d> none;
-        set_stats.Add(testing::Match(targets, it == truth.end() ? none : it->second, detector.Detect(gray)));
-      }
-    }
-    std::cout << "[ rendered ] " << name << ": " << set_stats.ToString() << "\n";
+    const testing::MatchStats set_stats = RunRenderedSet(dir, targets, AprilGridDetectorOptions());
+    std::cout << "[ rendered ] " << name << " (" << which << "): " << set_stats.ToString() << "\n";
     EXPECT_EQ(set_stats.wrong, 0) << name;
-    EXPECT_GE(set_stats.Recall(), 0.99) << name;
-    EXPECT_LE(set_stats.Rms(), 0.05) << name;
+    EXPECT_GE(set_stats.Recall(), 0.995) << name;
+    EXPECT_LE(set_stats.Rms(), 0.03) << name;
     total.Add(set_stats);
   }
   if (sets == 0) GTEST_SKIP() << "no rendered AprilGrid sets under test_images/";
@@ -135,6 +163,33 @@ TEST(AprilGridDetector, RenderedDatasets) {
   EXPECT_EQ(total.wrong, 0);
 }
 
+// Grids of stock 1-bit-border tags rendered by the fixtures (scenes/,
+// EuRoC-like radtan stereo, 8 frames): clean and with noise 2 / blur 0.6.
+// The corners are L-corners; the tags' sides fitted as edges put them within
+// 0.0025 px (clean) and 0.034 px (noisy) RMS of the truth, the L-corner fit
+// alone 0.075 and 0.058 px.
+TEST(AprilGridDetector, OneBitBorderRenderedSets) {
+  int sets = 0;
+  for (const char* name : {"aprilgrid_1bit_clean", "aprilgrid_1bit_noisy"}) {
+    const std::string dir = std::string(RIGCAL_BINARY_DIR) + "/rendered/detection_" + name;
+    if (!fs::exists(dir + "/groundtruth/corners.csv")) continue;
+    ++sets;
+    const TargetSet targets = ReadTargetYaml(dir + "/target.yaml");
+    ASSERT_EQ(targets.board(0).aprilgrid().tag_border_bits, 1);
+    AprilGridDetectorOptions lcorner;
+    lcorner.edge_refinement = false;
+    const testing::MatchStats edges = RunRenderedSet(dir, targets, AprilGridDetectorOptions());
+    const testing::MatchStats corners_only = RunRenderedSet(dir, targets, lcorner);
+    std::cout << "[ rendered 1-bit ] " << name << ": " << edges.ToString() << "\n"
+              << "[ rendered 1-bit ] " << name << ", L-corner fit only: " << corners_only.ToString() << "\n";
+    const bool clean = std::string(name).find("clean") != std::string::npos;
+    EXPECT_GE(edges.Recall(), 0.995) << name;
+    EXPECT_EQ(edges.wrong, 0) << name;
+    EXPECT_LE(edges.Rms(), clean ? 0.015 : 0.05) << name;
+    EXPECT_LT(edges.Rms(), 0.7 * corners_only.Rms()) << name;
+  }
+  if (sets == 0) GTEST_SKIP() << "the 1-bit renders are missing (run through ctest, whose fixtures make them)";
+}
 
 testing::MatchStats RunSynthetic(const TargetSet& targets, int views, double blur, double noise,
                                  const AprilGridDetectorOptions& options, uint64_t seed) {
@@ -200,13 +255,17 @@ TEST(AprilGridDetector, ApriltagSeedsAgree) {
   }
 }
 
+// The test renderer's 4x4 supersampling quantises edges near the pixel
+// axes (up to 1/8 px), which the edge fits of the 1-bit grid see (the
+// X-junction's symmetry cancels it): 0.052 px RMS here, 0.036 px for the
+// same views supersampled 12x12; looser than the rendered sets above.
 TEST(AprilGridDetector, OneBitBorderGridThroughApriltag) {
   const TargetSet targets = KalibrGrid(1);
   const testing::MatchStats s = RunSynthetic(targets, 6, 0.6, 2.0, AprilGridDetectorOptions(), 31);
   std::cout << "[ synthetic 1-bit ] " << s.ToString() << "\n";
-  EXPECT_GE(s.Recall(), 0.99);
+  EXPECT_GE(s.Recall(), 0.995);
   EXPECT_EQ(s.wrong, 0);
-  EXPECT_LE(s.Rms(), 0.15);
+  EXPECT_LE(s.Rms(), 0.07);
 }
 
 TEST(AprilGridDetector, TagsOfOtherBoardsAreRejected) {

@@ -160,6 +160,86 @@ TEST(CheckerboardDetector, AmbiguousBoardResolvedAcrossCameras) {
   }
 }
 
+// A camera whose board turns steadily (rolls in steps of `roll_step`
+// degrees from `roll0`): single-image choices flip where the board's x axis
+// passes the vertical; after ResolveCheckerboardOrientations every frame of
+// every camera must carry the same ordering relative to the truth (no frame
+// reversed against its neighbours), and no frame may be dropped. Returns the
+// number of frames whose single-image choice differed from frame 0's
+// relative to the truth (so that the test shows the flips were there).
+int CheckTemporalConsistency(int cols, int rows, int num_cams, double roll0, double roll_step, int frames) {
+  const TargetSet targets = Checkerboard(cols, rows);
+  const Board& board = targets.board(0);
+  CheckerboardDetector detector(targets, CheckerboardDetectorOptions());
+  std::vector<CameraObservations> cams(num_cams);
+  std::vector<std::vector<std::map<int, Eigen::Vector2d>>> truth(num_cams);
+  for (int f = 0; f < frames; ++f) {
+    for (int c = 0; c < num_cams; ++c) {
+      testing::SyntheticView v;
+      v.blur_sigma_px = 0.6;
+      v.noise_sigma = 2.0;
+      v.supersampling = 3;
+      v.seed = static_cast<unsigned>(100 * f + c);
+      // Cameras of the rig a few degrees apart in roll; tilt slowly varying.
+      testing::LookAtBoard(board, 0.6, 20, 40.0 + 5.0 * f, roll0 + roll_step * f + 3.0 * c, &v);
+      const testing::SyntheticImage img = testing::RenderBoard(board, v);
+      FrameObservations fo;
+      fo.frame_id = std::to_string(1000 + f);
+      fo.result = detector.Detect(img.gray);
+      EXPECT_EQ(fo.result.status, DetectionStatus::kOk) << f << " " << c;
+      cams[c].frames.push_back(fo);
+      truth[c].push_back(img.corners);
+    }
+  }
+  // Which truth corner carries id 0 (as a quarter-turn index of the board's
+  // symmetry): 0 = as the truth, else turned.
+  auto turn_of = [&](const DetectionResult& r, const std::map<int, Eigen::Vector2d>& t) {
+    const auto px = Corners(r);
+    if (px.empty()) return -1;
+    const std::vector<int> candidates = {0, cols - 1, rows * cols - 1, (rows - 1) * cols};
+    for (int i = 0; i < 4; ++i)
+      if ((px.at(0) - t.at(candidates[i])).norm() < 2.0) return i;
+    return -2;
+  };
+  int flips_before = 0;
+  const int first = turn_of(cams[0].frames[0].result, truth[0][0]);
+  for (int f = 0; f < frames; ++f) flips_before += turn_of(cams[0].frames[f].result, truth[0][f]) != first;
+  const std::vector<std::string> notes = ResolveCheckerboardOrientations(targets, &cams);
+  EXPECT_FALSE(notes.empty()) << "no note for an ambiguous board";
+  if (notes.empty()) return -1;
+  std::cout << "[ orientation ] " << cols << "x" << rows << ", " << num_cams << " camera(s): " << notes[0] << "\n";
+  EXPECT_EQ(notes[0].find("could not be linked"), std::string::npos) << notes[0];
+  const int reference = turn_of(cams[0].frames[0].result, truth[0][0]);
+  EXPECT_GE(reference, 0);
+  for (int c = 0; c < num_cams; ++c) {
+    for (int f = 0; f < frames; ++f) {
+      SCOPED_TRACE(::testing::Message() << "camera " << c << " frame " << f);
+      EXPECT_EQ(cams[c].frames[f].result.boards.size(), 1u);
+      if (cams[c].frames[f].result.boards.size() != 1u) continue;
+      EXPECT_EQ(cams[c].frames[f].result.boards[0].NumCorners(), rows * cols);
+      EXPECT_EQ(turn_of(cams[c].frames[f].result, truth[c][f]), reference);
+    }
+  }
+  return flips_before;
+}
+
+// 8x6 (180° symmetric), one camera rolling through 90° and 270°: the
+// single-image choice flips twice; over time the ids must stay put.
+TEST(CheckerboardDetector, AmbiguousBoardFollowedOverTimeMonocular) {
+  EXPECT_GE(CheckTemporalConsistency(8, 6, 1, 20.0, 12.0, 24), 2);
+}
+
+// The same with a stereo rig whose cameras flip together (the cross-camera
+// check alone cannot see it).
+TEST(CheckerboardDetector, AmbiguousBoardFollowedOverTimeStereo) {
+  EXPECT_GE(CheckTemporalConsistency(8, 6, 2, 40.0, 10.0, 12), 2);
+}
+
+// A square board (7x7, 90° symmetric): quarter turns.
+TEST(CheckerboardDetector, SquareBoardFollowedOverTime) {
+  EXPECT_GE(CheckTemporalConsistency(7, 7, 1, 10.0, 8.0, 24), 2);
+}
+
 TEST(CheckerboardDetector, NoBoardInBlankImage) {
   CheckerboardDetector detector(Checkerboard(9, 6), CheckerboardDetectorOptions());
   EXPECT_EQ(detector.Detect(cv::Mat(360, 640, CV_8UC1, cv::Scalar(90))).status, DetectionStatus::kNoBoard);

@@ -4,17 +4,25 @@
 // Kalibr's 2 bits), and raw cv::findChessboardCornersSB / classic +
 // cornerSubPix, on the same rendered images at 752x480 and 1280x1024 (Kalibr
 // AprilGrid 6x6 and a 9x6 checkerboard, noise sigma 2, blur sigma 0.6), plus
-// the real EuRoC AprilGrid images. Single thread, one detector object per
-// method, timing excludes rendering and image reading.
+// the real EuRoC AprilGrid images. Every method runs on one thread
+// (cv::setNumThreads(1) for OpenCV, whose aruco and checkerboard detectors
+// otherwise spread over all cores; apriltag's nthreads = 1; rigcal's
+// detectors use one thread per image), one detector object per method;
+// timing excludes rendering and image reading. After each set a line gives
+// rigcal's time over the fastest peer's.
 //
 //   build/bench_detection [--views N] [--euroc DIR] [--repeats R] [--only TEXT] [--size W]
 //
-// --repeats R: time each method R times over the set, report the fastest run
-// (the machine is shared and noisy). --only TEXT: run only the methods whose
+// --repeats R: time each method R times over the set, the repeats
+// interleaved across the methods, and report each one's fastest run (the
+// machine is shared and noisy). --only TEXT: run only the methods whose
 // name contains TEXT. --size W: only the resolution of width W. Under
 // `valgrind --tool=callgrind --collect-atstart=no` only the detector calls
 // are counted (the renders and the scoring are not), so with --only the
-// instruction count per image is the total Ir divided by the images run.
+// instruction count per image is the total Ir divided by the images run
+// (single-threaded OpenCV matters there too: its worker threads' work is not
+// counted by the toggle, which once made aruco look like 26M instead of 54M
+// instructions per 752x480 image).
 #if defined(__has_include)
 #if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
@@ -36,6 +44,7 @@
 
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -96,19 +105,54 @@ Stats RunOnce(const DetectFn& fn, const std::vector<Image>& images) {
   return s;
 }
 
-// Fastest of g_repeats runs (the scores are the same in every run).
-Stats Run(const DetectFn& fn, const std::vector<Image>& images) {
-  Stats best = RunOnce(fn, images);
-  for (int r = 1; r < g_repeats; ++r) {
-    const Stats s = RunOnce(fn, images);
-    if (s.seconds < best.seconds) best = s;
+// Per set: rigcal's time and the fastest peer's (ms per image).
+struct Race {
+  double rigcal_ms = 0.0, peer_ms = 1e18;
+  std::string peer;
+  void Add(const char* name, const Stats& s) {
+    const double ms = 1e3 * s.seconds / std::max(1, s.images);
+    if (std::strncmp(name, "rigcal", 6) == 0) {
+      rigcal_ms = ms;
+    } else if (ms < peer_ms) {
+      peer_ms = ms;
+      peer = name;
+    }
   }
-  return best;
+  void Print() const {
+    if (rigcal_ms > 0 && !peer.empty())
+      std::printf("  -> rigcal / fastest peer (%s): %.2fx\n", peer.c_str(), rigcal_ms / peer_ms);
+  }
+};
+Race g_race;
+
+bool Selected(const char* name);
+void Print(const char* name, const Stats& s);
+
+// The selected methods on one set, each timed g_repeats times, the repeats
+// interleaved across methods (so that a busy spell of the shared machine
+// hits them alike); each method's fastest run is printed (the scores are
+// the same in every run), then rigcal's time over the fastest peer's.
+void RunSet(const std::vector<std::pair<const char*, DetectFn>>& methods, const std::vector<Image>& images) {
+  std::vector<Stats> best(methods.size());
+  std::vector<bool> have(methods.size(), false);
+  for (int r = 0; r < g_repeats; ++r) {
+    for (size_t m = 0; m < methods.size(); ++m) {
+      if (!Selected(methods[m].first)) continue;
+      const Stats s = RunOnce(methods[m].second, images);
+      if (!have[m] || s.seconds < best[m].seconds) best[m] = s;
+      have[m] = true;
+    }
+  }
+  g_race = Race();
+  for (size_t m = 0; m < methods.size(); ++m)
+    if (have[m]) Print(methods[m].first, best[m]);
+  g_race.Print();
 }
 
 bool Selected(const char* name) { return g_only.empty() || std::strstr(name, g_only.c_str()) != nullptr; }
 
 void Print(const char* name, const Stats& s) {
+  g_race.Add(name, s);
   std::printf("  %-44s %7.1f%% %6ld %8.4f %9.1f %8.2f\n", name, 100.0 * s.found / std::max(1L, s.expected),
               s.wrong, s.matched ? std::sqrt(s.sum_sq / s.matched) : 0.0, s.images / s.seconds,
               1e3 * s.seconds / s.images);
@@ -248,6 +292,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--only")) g_only = argv[i + 1];
     if (!std::strcmp(argv[i], "--size")) only_width = std::atoi(argv[i + 1]);
   }
+  cv::setNumThreads(1);  // OpenCV's parallel loops off: every method on one thread
   rigcal::AprilGridParams ap;
   const rigcal::TargetSet grid({rigcal::MakeAprilGrid(ap)});
   rigcal::CheckerboardParams cp;
@@ -263,39 +308,43 @@ int main(int argc, char** argv) {
   params->markerBorderBits = 2;
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
 
-  std::printf("rigcal detection benchmark: %d rendered views per set (noise 2, blur 0.6), 1 thread, "
-              "fastest of %d runs\n", views, g_repeats);
+  std::printf("rigcal detection benchmark: %d rendered views per set (noise 2, blur 0.6), every method on "
+              "1 thread (cv::setNumThreads(1)), fastest of %d runs\n", views, g_repeats);
   std::printf("  %-44s %8s %6s %8s %9s %8s\n", "method", "recall", "wrong", "RMS px", "images/s", "ms/img");
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{752, 480}, {1280, 1024}}) {
     if (only_width > 0 && w != only_width) continue;
     const auto images = Render(grid.board(0), w, h, views, 1000 + w);
     std::printf("Kalibr AprilGrid 6x6, %dx%d (recall over corners of fully visible tags)\n", w, h);
-    if (Selected("rigcal AprilGridDetector")) Print("rigcal AprilGridDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_grid.Detect(g)); }, images));
-    if (Selected("OpenCV aruco (36h11, borderBits 2, subpix)")) Print("OpenCV aruco (36h11, borderBits 2, subpix)", Run([&](const cv::Mat& g) { return Aruco(g, dict, params); }, images));
-    if (Selected("apriltag 3, stock tag36h11")) Print("apriltag 3, stock tag36h11", Run([&](const cv::Mat& g) { return stock.Detect(g); }, images));
-    if (Selected("apriltag 3, tag36h11 border widened to 2")) Print("apriltag 3, tag36h11 border widened to 2", Run([&](const cv::Mat& g) { return widened.Detect(g); }, images));
-
+    RunSet({{"rigcal AprilGridDetector", [&](const cv::Mat& g) { return ToCorners(rigcal_grid.Detect(g)); }},
+            {"OpenCV aruco (36h11, borderBits 2, subpix)", [&](const cv::Mat& g) { return Aruco(g, dict, params); }},
+            {"apriltag 3, stock tag36h11", [&](const cv::Mat& g) { return stock.Detect(g); }},
+            {"apriltag 3, tag36h11 border widened to 2", [&](const cv::Mat& g) { return widened.Detect(g); }}},
+           images);
     if (!g_only.empty() && !Selected("rigcal CheckerboardDetector") && !Selected("raw findChessboardCornersSB") &&
         !Selected("findChessboardCorners + cornerSubPix"))
       continue;
     const auto boards = Render(checker.board(0), w, h, views, 2000 + w);
     std::printf("Checkerboard 9x6, %dx%d\n", w, h);
-    if (Selected("rigcal CheckerboardDetector")) Print("rigcal CheckerboardDetector", Run([&](const cv::Mat& g) { return ToCorners(rigcal_checker.Detect(g)); }, boards));
     std::map<const cv::Mat*, const Image*> truth_of;
     for (const auto& im : boards) truth_of[&im.gray] = &im;
-    if (Selected("raw findChessboardCornersSB")) Print("raw findChessboardCornersSB", Run([&](const cv::Mat& g) {
-            std::vector<cv::Point2f> pts;
-            if (!cv::findChessboardCornersSB(g, cv::Size(9, 6), pts)) return Corners();
-            return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
-          }, boards));
-    if (Selected("findChessboardCorners + cornerSubPix")) Print("findChessboardCorners + cornerSubPix", Run([&](const cv::Mat& g) {
-            std::vector<cv::Point2f> pts;
-            if (!cv::findChessboardCorners(g, cv::Size(9, 6), pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
-              return Corners();
-            cv::cornerSubPix(g, pts, cv::Size(5, 5), cv::Size(-1, -1),
-                             cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
-            return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
-          }, boards));
+    RunSet({{"rigcal CheckerboardDetector", [&](const cv::Mat& g) { return ToCorners(rigcal_checker.Detect(g)); }},
+            {"raw findChessboardCornersSB",
+             [&](const cv::Mat& g) {
+               std::vector<cv::Point2f> pts;
+               if (!cv::findChessboardCornersSB(g, cv::Size(9, 6), pts)) return Corners();
+               return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
+             }},
+            {"findChessboardCorners + cornerSubPix",
+             [&](const cv::Mat& g) {
+               std::vector<cv::Point2f> pts;
+               if (!cv::findChessboardCorners(g, cv::Size(9, 6), pts,
+                                              cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+                 return Corners();
+               cv::cornerSubPix(g, pts, cv::Size(5, 5), cv::Size(-1, -1),
+                                cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
+               return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
+             }}},
+           boards);
   }
   if (g_only.empty() && std::filesystem::is_directory(euroc)) {
     std::printf("Real EuRoC images (%s): tags found of 36 fully visible, per image\n", euroc.c_str());

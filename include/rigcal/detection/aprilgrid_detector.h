@@ -17,9 +17,10 @@
 //     if it decodes as the expected id (and that id is the nearest code).
 //  4. Sub-pixel refinement of every corner (corner_refinement.h): an
 //     X-junction fit on the Kalibr grid (each tag corner touches a corner
-//     square), an L-corner fit on the 1-bit grid. Corners whose fit fails are
-//     dropped; corners that disagree with the homography of their
-//     neighbouring tags are dropped.
+//     square); on the 1-bit grid an L-corner fit, then edge fits of each
+//     tag's four sides intersected at the corners (no L-corner model is
+//     unbiased). Corners whose fit fails are dropped; corners that disagree
+//     with a local homography of their surroundings are dropped.
 // Corner ids, board points and pixel convention as in observation.h / board.h.
 #pragma once
 
@@ -53,6 +54,9 @@ struct AprilGridDetectorOptions {
   int max_predicted_hamming = 4;
   bool grid_prediction = true;  // step 3
   bool refine_corners = true;   // step 4 (off: quad / apriltag corners as they come)
+  // 1-bit grid, with refine_corners: the corners from edge fits of the tags'
+  // sides (RefineQuadByEdges) rather than the L-corner fit alone.
+  bool edge_refinement = true;
   double min_tag_size_px = 10.0;  // tags with a shorter side are not looked for, pixels, >= 4
   double min_contrast = 15.0;     // grey levels between a tag's border and its surround, >= 1
   // A corner is dropped when it is further than

@@ -1,8 +1,10 @@
 // Checkerboard detection with ids that mean the same corner in every view.
 //
-// Corners come from OpenCV (the classic cv::findChessboardCorners +
-// cv::cornerSubPix, falling back to cv::findChessboardCornersSB) and are then
-// refined by rigcal's X-junction fit (corner_refinement.h).
+// Corners come from OpenCV (the classic cv::findChessboardCorners, falling
+// back to cv::findChessboardCornersSB) and are then refined by rigcal's
+// X-junction fit (corner_refinement.h); cv::cornerSubPix refines the classic
+// detector's corners where that fit fails, and all of them with
+// refine_corners off.
 //
 // Ordering. OpenCV returns the grid in an order that depends on the view.
 // rigcal orders it so that, seen from the front of the board, x runs along a
@@ -80,13 +82,22 @@ class CheckerboardDetector {
 bool CheckerboardOrientationAmbiguous(const Board& board);
 
 // Makes the orderings of ambiguous checkerboard observations agree across
-// the cameras of each frame: the in-image angle between two cameras' views
-// of the board is nearly constant over a rigid rig's frames, so a camera
-// whose view is off by about 180° from that (median) difference is
-// re-ordered; frames that still disagree have that board's observations
+// the cameras of each frame and over time within each camera:
+//  - across cameras: the in-image angle between two cameras' views of the
+//    board is nearly constant over a rigid rig's frames, so a camera whose
+//    view is off by about 180° (90° for square boards) from that typical
+//    difference is re-ordered;
+//  - over time: the board's in-image angle changes little between a
+//    camera's consecutive frames (sorted by NaturalLess frame id), so a
+//    camera whose single-image choice flips as the board turns past 90° is
+//    re-ordered to follow the board through the turn (monocular datasets
+//    too). Where the board turns by more than 45° between a camera's
+//    consecutive observations (22.5° for square boards) and no other camera
+//    links them, the two sides cannot be related; a note says so.
+// Frames whose cameras still disagree have that board's observations
 // removed from every camera. `cameras[c].frames` are matched by frame_id.
 // Observations of unambiguous boards are left alone. Returns human-readable
-// notes (what was flipped or dropped) for the summary.
+// notes (what was re-ordered, dropped or could not be linked) for the summary.
 std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& targets,
                                                          std::vector<CameraObservations>* cameras);
 

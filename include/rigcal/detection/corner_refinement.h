@@ -19,6 +19,8 @@
 // Pixel positions use OpenCV's convention (pixel centres at integers).
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
@@ -76,5 +78,42 @@ CornerRefinementResult RefineCorner(const cv::Mat& gray, const Eigen::Vector2d& 
                                     const Eigen::Vector2d& edge_dir1,
                                     const Eigen::Vector2d& edge_dir2,
                                     const CornerRefinementOptions& options);
+
+// Edge refinement of the outer corners of a dark quadrilateral on a light
+// background (the 1-bit-border AprilTag: its corners are L-corners, for which
+// no local corner model is unbiased, as a blurred wedge whose edges are not
+// perpendicular is no product of edge profiles). Each side is fitted on its
+// own, then the corners are the intersections of neighbouring sides:
+//   I(p) = A + B * P(d),   d = t - (t0 + t1 s + t2 s^2 / L)
+// over a strip along the side (s along it from one end, t across it,
+// pixels), with P the exact profile of a straight step seen through a square
+// pixel (box) and a Gaussian blur of standard deviation `blur` (fitted):
+// unbiased for any edge orientation and any sharpness. The quadratic term
+// follows lens distortion's bending of the side. The strip leaves out the
+// sides' ends and, inside the square, stays within half the dark border's
+// width (`border_fraction` of the side: 1/8 for the stock tag) so that the
+// data cells do not enter.
+struct QuadEdgeRefinementOptions {
+  double border_fraction = 0.125;  // dark border width / side, in (0, 0.5)
+  double min_half_width_px = 1.5;  // strip half-width at least this, pixels (>= 0.5)
+  int max_iterations = 15;         // Levenberg-Marquardt iterations per side (>= 1)
+  double min_contrast = 8.0;       // minimum |B|, grey levels
+  // A corner moving further than this from its initial position fails, pixels (> 0).
+  double max_shift_px = 1.5;
+  void Check() const;  // throws InputError (field "quad_edge_refinement.<name>")
+};
+
+struct QuadEdgeRefinementResult {
+  std::array<bool, 4> ok{{false, false, false, false}};
+  std::array<Eigen::Vector2d, 4> corners;  // refined (the initial ones where !ok), pixels
+  std::array<double, 4> sigma_px{{0, 0, 0, 0}};  // sqrt(trace(cov) / 2), 0 where !ok
+};
+
+// `corners`: the quadrilateral's corners in order around it (either
+// winding), within about a pixel. Never throws on image content: corners
+// whose sides fail (too short, off the image, no convergence, low contrast,
+// moved too far) come back with ok = false.
+QuadEdgeRefinementResult RefineQuadByEdges(const cv::Mat& gray, const std::array<Eigen::Vector2d, 4>& corners,
+                                           const QuadEdgeRefinementOptions& options);
 
 }  // namespace rigcal
