@@ -16,12 +16,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-int CountBoardObservations(const CameraObservations& c) {
-  int n = 0;
-  for (const FrameObservations& f : c.frames) n += static_cast<int>(f.result.boards.size());
-  return n;
-}
-
 // Given intrinsics for camera `index`, checked against the images.
 Camera GivenCamera(const CalibrateOptions& options, const CameraObservations& obs, int index) {
   const Camchain& chain = *options.intrinsics;
@@ -42,6 +36,62 @@ Camera GivenCamera(const CalibrateOptions& options, const CameraObservations& ob
                          "; use the camchain made for these images");
   }
   return camera;
+}
+
+int CountFramesWithBoard(const CameraObservations& c) {
+  int n = 0;
+  for (const FrameObservations& f : c.frames) n += !f.result.boards.empty();
+  return n;
+}
+
+// Whether camera `index` gets its Model C motions from visual odometry
+// (OdometrySource), checking that it can: throws InputError when the camera
+// needs visual odometry but has no given intrinsics or no images, or when it
+// sees no board and visual odometry is off.
+bool UsesVisualOdometry(const CalibrationInput& input, const CalibrateOptions& options,
+                        int index) {
+  const CameraObservations& obs = input.cameras[index];
+  const int with_board = CountFramesWithBoard(obs);
+  bool visual = false;
+  switch (options.odometry) {
+    case OdometrySource::kAuto:
+      visual = with_board == 0;
+      break;
+    case OdometrySource::kVisual:
+      visual = with_board < 3;
+      break;
+    case OdometrySource::kBoard:
+      visual = false;
+      break;
+  }
+  if (!visual && with_board == 0) {
+    throw InputError(input.dataset, obs.camera_name,
+                     "no board was detected in any of its " + std::to_string(obs.frames.size()) +
+                         " images; check that the target file describes the printed board "
+                         "(rigcal board TARGET.yaml) and that the board is in view, or use "
+                         "--odometry auto for a camera that sees only the scene");
+  }
+  if (!visual) return false;
+  const std::string why = with_board == 0 ? "sees no board" : "sees a board in fewer than 3 frames";
+  if (!options.intrinsics) {
+    throw InputError(input.dataset, obs.camera_name,
+                     with_board == 0
+                         ? "no board was detected in any of its " +
+                               std::to_string(obs.frames.size()) +
+                               " images; check that the target file describes the printed board "
+                               "(rigcal board TARGET.yaml) and that the board is in view, or, "
+                               "for a camera that sees only the scene (visual odometry), give "
+                               "its intrinsics with --intrinsics camchain.yaml"
+                         : why + ", so its intrinsics cannot be calibrated and its motions "
+                                 "must come from visual odometry; give its intrinsics with "
+                                 "--intrinsics camchain.yaml");
+  }
+  if (index >= static_cast<int>(input.images.size()) || input.images[index].paths.empty()) {
+    throw InputError(input.dataset, obs.camera_name,
+                     why + " and visual odometry needs its images; calibrate the image folder "
+                           "instead of --observations");
+  }
+  return true;
 }
 
 // Residuals and corner pixels of the usable poses, subsampled for the plots.
@@ -98,6 +148,18 @@ void AdoptAdjustedIntrinsics(CalibrationReport* report) {
 
 }  // namespace
 
+const char* OdometrySourceName(OdometrySource source) {
+  switch (source) {
+    case OdometrySource::kAuto:
+      return "auto";
+    case OdometrySource::kBoard:
+      return "board";
+    case OdometrySource::kVisual:
+      return "visual";
+  }
+  return "auto";
+}
+
 void CalibrateOptions::Check() const {
   if (model != 0 && model != 'A' && model != 'B' && model != 'C') {
     throw InputError("", "--model", std::string("is '") + model + "'; expected auto, A, B or C");
@@ -115,6 +177,7 @@ void CalibrateOptions::Check() const {
   pose_options.Check();
   odometry_options.Check();
   estimator_options.Check();
+  visual_odometry_options.Check();
 }
 
 CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOptions& options) {
@@ -138,17 +201,32 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   const Clock::time_point t_intrinsics = Clock::now();
   std::vector<CameraBoardPoses> poses(n);
   std::vector<Eigen::MatrixXd> intrinsics_cov(n);  // empty: given (exact) intrinsics
+  std::vector<VisualOdometryResult> vo(n);
+  std::vector<bool> uses_vo(n, false);
   for (int i = 0; i < n; ++i) {
     const CameraObservations& obs = input.cameras[i];
-    if (CountBoardObservations(obs) == 0) {
-      throw InputError(input.dataset, obs.camera_name,
-                       "no board was detected in any of its " + std::to_string(obs.frames.size()) +
-                           " images; check that the target file describes the printed board "
-                           "(rigcal board TARGET.yaml) and that the board is in view");
-    }
     CameraReport cam;
     cam.name = obs.camera_name;
     cam.num_images = static_cast<int>(obs.frames.size());
+    uses_vo[i] = UsesVisualOdometry(input, options, i);
+    if (uses_vo[i]) {
+      cam.camera = GivenCamera(options, obs, i);
+      cam.intrinsics_given = true;
+      cam.odometry = "visual";
+      poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+      poses[i].camera_name = obs.camera_name;
+      const CalibrationInput::CameraImages& images = input.images[i];
+      vo[i] = RunMonocularOdometry(cam.camera, images.frame_ids, images.paths,
+                                   options.visual_odometry_options);
+      cam.vo.status = VoStatusName(vo[i].status);
+      cam.vo.message = vo[i].message;
+      cam.vo.stats = vo[i].stats;
+      cam.vo.skipped_images = vo[i].skipped_images;
+      cam.reprojection_rms_px = vo[i].stats.reprojection_rms_px;
+      cam.num_frames_used = vo[i].stats.frames_localised;
+      report.cameras.push_back(cam);
+      continue;
+    }
     if (options.intrinsics) {
       cam.camera = GivenCamera(options, obs, i);
       cam.intrinsics_given = true;
@@ -203,6 +281,7 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
     pair_cameras[i].poses = &poses[i];
     pair_cameras[i].intrinsics_cov = intrinsics_cov[i];
     pair_cameras[i].intrinsics_given = report.cameras[i].intrinsics_given;
+    pair_cameras[i].vo = uses_vo[i] ? &vo[i] : nullptr;
   }
   for (int i = 0; i + 1 < n; ++i) {
     report.pairs.push_back(

@@ -78,30 +78,6 @@ BoardPair BestBoardPair(const CameraBoardPoses& a, const CameraBoardPoses& b,
   return best;
 }
 
-// Stores a pose-level estimate in `m` with its status and, when it is not
-// usable, the diagnosis; returns the extrinsics to evaluate Table I at (the
-// estimate, or its closed-form start when the estimate is unusable).
-Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m) {
-  m->estimate = std::move(estimate);
-  m->status = StatusOf(m->estimate);
-  if (m->status != ModelStatus::kOk) m->reason = ReasonOf(m->estimate);
-  return m->estimate.IsUsable() ? m->estimate.T_a_b : m->estimate.T_a_b_closed_form;
-}
-
-// "frame: reason" for each measurement the pose-level estimator rejected;
-// `names[k]` names measurement k (a frame id, or "from->to" for a motion).
-void ListRejected(const std::vector<std::string>& names, ModelReport* m) {
-  for (int k : m->estimate.rejected) {
-    if (k < 0 || k >= static_cast<int>(names.size())) continue;
-    const double chi2 = k < static_cast<int>(m->estimate.measurement_chi2.size())
-                            ? m->estimate.measurement_chi2[k]
-                            : 0.0;
-    char why[96];
-    std::snprintf(why, sizeof(why), ": outlier (chi2 %.1f with 6 dof)", chi2);
-    m->rejected_frames.push_back(names[k] + why);
-  }
-}
-
 // Minimum number of measurements each model needs before it is attempted.
 constexpr int kMinPosePairs = 1;
 constexpr int kMinPosePairsB = 2;
@@ -271,13 +247,32 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
 
 }  // namespace
 
+Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m) {
+  m->estimate = std::move(estimate);
+  m->status = StatusOf(m->estimate);
+  if (m->status != ModelStatus::kOk) m->reason = ReasonOf(m->estimate);
+  return m->estimate.IsUsable() ? m->estimate.T_a_b : m->estimate.T_a_b_closed_form;
+}
+
+void ListRejected(const std::vector<std::string>& names, ModelReport* m) {
+  for (int k : m->estimate.rejected) {
+    if (k < 0 || k >= static_cast<int>(names.size())) continue;
+    const double chi2 = k < static_cast<int>(m->estimate.measurement_chi2.size())
+                            ? m->estimate.measurement_chi2[k]
+                            : 0.0;
+    char why[96];
+    std::snprintf(why, sizeof(why), ": outlier (chi2 %.1f with 6 dof)", chi2);
+    m->rejected_frames.push_back(names[k] + why);
+  }
+}
+
 PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
                          const CalibrateOptions& options) {
   PairReport pair;
   pair.camera_a = a.index;
   pair.camera_b = b.index;
   pair.models = {RunModelA(targets, a, b, options), RunModelB(targets, a, b, options),
-                 RunModelC(a, b, options)};
+                 a.vo || b.vo ? RunModelCVisual(a, b, options) : RunModelC(a, b, options)};
   Recommend(options, &pair);
   return pair;
 }

@@ -19,11 +19,29 @@ struct PairCamera {
   // frames of a camera share; Models A and B refine the intrinsics at pixel level.
   Eigen::MatrixXd intrinsics_cov;
   bool intrinsics_given = false;
+  // The camera's monocular visual odometry when its Model C motions come from
+  // it (CameraReport::odometry == "visual"), else nullptr.
+  const VisualOdometryResult* vo = nullptr;
 };
 
 // Models A, B and C for cameras a and b.
 PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
                          const CalibrateOptions& options);
+
+// Model C when camera a's or b's motions come from visual odometry
+// (visual_model_c.cc): the board camera's odometry against the VO camera's,
+// with the VO's scale estimated (EstimateModelCWithScale).
+ModelReport RunModelCVisual(const PairCamera& a, const PairCamera& b,
+                            const CalibrateOptions& options);
+
+// Shared by the models (pair_models.cc):
+// Stores an estimate in `m` with its status and, when it is not usable, the
+// diagnosis; returns the extrinsics to evaluate Table I at (the estimate, or
+// its closed-form start when the estimate is unusable).
+Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m);
+// "name: outlier (chi2 ...)" in m->rejected_frames for each measurement the
+// estimator rejected; `names[k]` names measurement k.
+void ListRejected(const std::vector<std::string>& names, ModelReport* m);
 
 // Chooses the recommended model of `pair` (fills recommended, recommendation, notes).
 void Recommend(const CalibrateOptions& options, PairReport* pair);

@@ -174,6 +174,15 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
     ThrowIfACameraHasNoReadableImage(*dataset, detection);
     input->cameras = std::move(detection.cameras);
     input->warnings = std::move(detection.warnings);
+    // The images, for cameras whose motions come from visual odometry.
+    input->images.resize(dataset->cameras.size());
+    for (const DatasetFrame& f : dataset->frames) {
+      for (size_t c = 0; c < dataset->cameras.size(); ++c) {
+        if (!f.HasImage(c)) continue;
+        input->images[c].frame_ids.push_back(f.id);
+        input->images[c].paths.push_back(f.image_paths[c]);
+      }
+    }
   }
   const FrameSynchronization sync = SynchronizeFrames(input->cameras);
   const std::vector<std::string> partial = sync.PartialFrameIds();
@@ -241,7 +250,7 @@ int RunCalibrate(int argc, char** argv) {
       "report.html and OpenCV stereo files to OUTDIR.",
       "rigcal calibrate");
   std::string dataset_dir, target_path, intrinsics_path, observations_dir, out_dir;
-  std::string model = "auto", motion_pairs = "consecutive";
+  std::string model = "auto", motion_pairs = "consecutive", odometry = "auto";
   std::vector<std::string> models;
   int threads = 0;
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
@@ -255,6 +264,10 @@ int RunCalibrate(int argc, char** argv) {
   app.add_option("--model", model, "auto (default), A, B or C: the model to recommend");
   app.add_option("--motion-pairs", motion_pairs,
                  "frame pairs for Model C: consecutive (default) or large-rotation");
+  app.add_option("--odometry", odometry,
+                 "Model C motions: auto (default: board odometry, monocular visual odometry for a "
+                 "camera that sees no board), board, or visual (visual odometry for every camera "
+                 "that sees a board in fewer than 3 frames)");
   app.add_option("--threads", threads, "detection threads (0: all cores)");
   app.add_option("--out", out_dir, "output folder (created if missing)")->required();
   ParseArgs(app, argc, argv);
@@ -265,6 +278,15 @@ int RunCalibrate(int argc, char** argv) {
 
   // Everything that can be checked before the work starts.
   CalibrateOptions options = MakeOptions(model, models, motion_pairs, intrinsics_path);
+  if (odometry == "auto") {
+    options.odometry = OdometrySource::kAuto;
+  } else if (odometry == "board") {
+    options.odometry = OdometrySource::kBoard;
+  } else if (odometry == "visual") {
+    options.odometry = OdometrySource::kVisual;
+  } else {
+    throw InputError("", "--odometry", "is '" + odometry + "'; expected auto, board or visual");
+  }
   options.Check();
   CalibrationInput input;
   input.dataset = dataset_dir.empty() ? observations_dir : dataset_dir;

@@ -1,5 +1,7 @@
 #include "rigcal/report/console_summary.h"
 
+#include <cmath>
+
 #include "format_util.h"
 
 namespace rigcal {
@@ -32,6 +34,15 @@ std::string ConsoleSummary(const CalibrationReport& report) {
                   c.camera.cx(), c.camera.cy(), c.reprojection_rms_px, c.num_frames_used,
                   c.intrinsics_given ? "given" : "calibrated");
     out += RejectedLine(c.rejected_frames);
+    if (c.odometry == "visual") {
+      const VoTrackStats& t = c.vo.stats;
+      out += Format("           visual odometry %s: %d/%d frames localised, %d keyframes, %d "
+                    "points, features tracked median %.0f (min %d), reprojection RMS %.3f px\n",
+                    c.vo.status.c_str(), t.frames_localised, t.frames_total, t.keyframes,
+                    t.map_points, t.median_tracked_features, t.min_tracked_features,
+                    t.reprojection_rms_px);
+      if (c.vo.status != "ok") out += "           " + c.vo.message + "\n";
+    }
   }
   for (const PairReport& p : report.pairs) {
     const std::string a = report.cameras.at(p.camera_a).name;
@@ -57,6 +68,10 @@ std::string ConsoleSummary(const CalibrationReport& report) {
         out += "         " + m.reason + "\n";
       }
       out += RejectedLine(m.rejected_frames);
+      if (std::isfinite(m.scale)) {
+        out += Format("         visual odometry scale %.6f m per unit (sigma %.2g, %.3f%%)\n",
+                      m.scale, m.sigma_scale, 100.0 * m.sigma_scale / m.scale);
+      }
     }
     out += p.recommended ? Format("  recommended: Model %c. ", p.recommended)
                          : std::string("  no model can be recommended. ");

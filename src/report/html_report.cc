@@ -1,6 +1,7 @@
 #include "rigcal/report/html_report.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "format_util.h"
 #include "rigcal/report/plots.h"
@@ -42,6 +43,20 @@ std::string CameraSection(const CameraReport& c) {
     if (i < c.params_sigma.size()) h += Format(" &plusmn; %.2g", c.params_sigma[i]);
     h += i + 1 < c.camera.params.size() ? ", " : "";
   }
+  if (c.odometry == "visual") {
+    // No board: the motions come from monocular visual odometry; no corner plots.
+    const VoTrackStats& t = c.vo.stats;
+    h += ". Sees no board: its motions come from monocular visual odometry, status " +
+         Escape(c.vo.status) + ": ";
+    h += Format("%d of %d frames localised, %d keyframes, %d map points, features tracked per "
+                "frame median %.0f (min %d), reprojection RMS %.3f px, ",
+                t.frames_localised, t.frames_total, t.keyframes, t.map_points,
+                t.median_tracked_features, t.min_tracked_features, t.reprojection_rms_px);
+    h += "initialised on frames " + Escape(t.init_from) + "&ndash;" + Escape(t.init_to) +
+         Format(" (parallax %.1f&deg;).</p>\n", t.init_parallax_deg);
+    if (c.vo.status != "ok") h += "<p>" + Escape(c.vo.message) + "</p>\n";
+    return h;
+  }
   h += Format(". Reprojection RMS %.3f px over %d corners in %d frames.</p>\n",
               c.reprojection_rms_px, c.num_corners, c.num_frames_used);
   if (!c.rejected_frames.empty()) {
@@ -79,6 +94,10 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
     for (const auto& d : m.estimate.observability.directions) diag += (diag.empty() ? "" : "; ") + d;
     if (!m.estimate.observability.advice.empty() && m.status != ModelStatus::kOk) {
       diag += " \u2014 " + m.estimate.observability.advice;
+    }
+    if (std::isfinite(m.scale)) {
+      diag += (diag.empty() ? "" : "; ") +
+              Format("visual odometry scale %.6f m per unit (sigma %.2g)", m.scale, m.sigma_scale);
     }
     if (!m.rejected_frames.empty()) {
       diag += (diag.empty() ? "" : "; ") + std::string("rejected ") +

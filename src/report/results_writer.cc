@@ -51,6 +51,30 @@ Json CameraJson(const CameraReport& c) {
   j["num_frames_used"] = c.num_frames_used;
   j["num_corners"] = c.num_corners;
   j["rejected_frames"] = c.rejected_frames;
+  j["odometry"] = c.odometry;
+  if (c.odometry == "visual") {
+    // No wall time here: results.json must be the same for the same input.
+    const VoTrackStats& t = c.vo.stats;
+    j["visual_odometry"] = {
+        {"status", c.vo.status},
+        {"message", c.vo.message},
+        {"frames_total", t.frames_total},
+        {"frames_read", t.frames_read},
+        {"frames_localised", t.frames_localised},
+        {"keyframes", t.keyframes},
+        {"map_points", t.map_points},
+        {"observations", t.observations},
+        {"median_tracked_features", Number(t.median_tracked_features)},
+        {"min_tracked_features", t.min_tracked_features},
+        {"reprojection_rms_px", Number(t.reprojection_rms_px)},
+        {"pixel_sigma_px", Number(t.pixel_sigma_px)},
+        {"init_frames", {t.init_from, t.init_to}},
+        {"init_parallax_deg", Number(t.init_parallax_deg)},
+        {"median_point_depth_vo_units", Number(t.median_point_depth)},
+        {"path_length_vo_units", Number(t.path_length)},
+        {"end_to_end_relative_sigma", Number(t.end_to_end_relative_sigma)},
+        {"skipped_images", c.vo.skipped_images}};
+  }
   return j;
 }
 
@@ -102,6 +126,11 @@ Json ModelJson(const ModelReport& m) {
   if (m.model == 'B' && ok) {
     j["T_w_v"] = MatrixJson(e.T_w_v.ToMatrix());
     j["cov_w_v"] = MatrixJson(e.cov_w_v);
+  }
+  if (!m.odometry.empty()) j["odometry"] = m.odometry;
+  if (std::isfinite(m.scale)) {
+    j["vo_scale_m_per_unit"] = Number(m.scale);
+    j["sigma_vo_scale"] = Number(m.sigma_scale);
   }
   j["observability"] = ObservabilityJson(e.observability);
   j["message"] = e.message;

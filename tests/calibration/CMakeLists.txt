@@ -1,10 +1,25 @@
 # `rigcal calibrate` end to end (reads test_images/ and ../shared/data).
+add_library(calibrate_test_util STATIC calibrate_test_util.cc)
+target_link_libraries(calibrate_test_util PUBLIC rigcal_cli rigcal_calibration
+                      nlohmann_json::nlohmann_json GTest::gtest)
+target_compile_definitions(calibrate_test_util PRIVATE
+  RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}" RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}")
+rigcal_set_warnings(calibrate_test_util)
+
 rigcal_add_test(calibration calibrate_command_test
   SRCS calibrate_command_test.cc ${PROJECT_SOURCE_DIR}/tests/pose/pose_test_util.cc
-  DEPS rigcal_cli rigcal_calibration nlohmann_json::nlohmann_json)
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration nlohmann_json::nlohmann_json)
 add_dependencies(calibration_calibrate_command_test rigcal)
 target_include_directories(calibration_calibrate_command_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/pose)
 target_compile_definitions(calibration_calibrate_command_test PRIVATE
   RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}")
 set_tests_properties(calibration/calibrate_command_test PROPERTIES
   FIXTURES_REQUIRED "rendered_stereo_aprilgrid;rendered_stereo_checkerboard;rendered_nonoverlap_aprilgrid")
+
+# Model C with monocular visual odometry for a camera that sees no board (issue 9).
+rigcal_add_test(calibration visual_odometry_calibrate_test
+  SRCS visual_odometry_calibrate_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_render yaml-cpp)
+add_dependencies(calibration_visual_odometry_calibrate_test rigcal)
+set_tests_properties(calibration/visual_odometry_calibrate_test PROPERTIES
+  FIXTURES_REQUIRED "rendered_nonoverlap_board_and_scene")

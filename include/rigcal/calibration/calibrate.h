@@ -3,7 +3,10 @@
 // cam(n-1) -> cam(n), each of the paper's models that the data allows:
 //   Model A (AX=B):  frames where both cameras see one common board;
 //   Model B (AX=YB): frames where each camera sees its own (static) board;
-//   Model C (AX=XB): both cameras' board odometry (relative motions).
+//   Model C (AX=XB): both cameras' relative motions: board odometry, or for a
+//                    camera that sees no board its monocular visual odometry
+//                    (odometry/visual_odometry.h), whose unknown scale is then
+//                    estimated with the extrinsics (estimation/model_ax_xb_scaled.h).
 // Each applicable model is estimated by maximum likelihood, its Table I
 // prediction evaluated on the same data, and one model is recommended.
 //
@@ -19,12 +22,22 @@
 #include "rigcal/detection/observation.h"
 #include "rigcal/estimation/estimator_options.h"
 #include "rigcal/io/camchain_yaml.h"
+#include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/pose/board_odometry.h"
 #include "rigcal/pose/board_pose.h"
 #include "rigcal/pose/intrinsics_calibration.h"
 #include "rigcal/report/calibration_report.h"
 
 namespace rigcal {
+
+// Where a camera's relative motions for Model C come from (--odometry).
+enum class OdometrySource {
+  kAuto,    // board odometry; monocular visual odometry for a camera in which no board is found
+  kBoard,   // board odometry only (a camera that sees no board is an input error)
+  kVisual,  // visual odometry for every camera that sees a board in fewer than 3 frames
+};
+// "auto", "board", "visual".
+const char* OdometrySourceName(OdometrySource source);
 
 struct CalibrateOptions {
   // 0: every applicable model, recommendation by the numbers (auto).
@@ -41,6 +54,8 @@ struct CalibrateOptions {
   BoardPoseOptions pose_options;
   BoardOdometryOptions odometry_options;
   EstimatorOptions estimator_options;
+  OdometrySource odometry = OdometrySource::kAuto;
+  VisualOdometryOptions visual_odometry_options;
   // Refine Models A and B by a pixel-level joint bundle adjustment of both
   // cameras (intrinsics refined when calibrated). Off: pose-level only.
   bool pixel_level = true;
@@ -62,11 +77,20 @@ struct CalibrationInput {
   std::vector<CameraObservations> cameras;
   // Notes from earlier stages (skipped images, frames only some cameras have).
   std::vector<std::string> warnings;
+  // Each camera's images (frame ids and paths, in frame order), for visual
+  // odometry; empty when calibrating from observations (--observations).
+  struct CameraImages {
+    std::vector<std::string> frame_ids;
+    std::vector<std::string> paths;
+  };
+  std::vector<CameraImages> images;
 };
 
-// Runs intrinsics (or takes the given ones), board poses, and every model
-// for every consecutive camera pair. Throws InputError for unusable input
-// (no cameras, a camera that never saw a board, given intrinsics whose
+// Runs intrinsics (or takes the given ones), board poses (or visual
+// odometry, see OdometrySource), and every model for every consecutive camera
+// pair. Throws InputError for unusable input (no cameras, a camera that never
+// saw a board when visual odometry is off or impossible: no given intrinsics
+// or no images, given intrinsics whose
 // resolution disagrees with the images, fewer cameras in the camchain than
 // in the dataset). Data that cannot determine the extrinsics is reported in
 // the result (pairs without a recommendation), not thrown.

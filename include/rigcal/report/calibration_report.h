@@ -8,6 +8,7 @@
 // (CONVENTIONS.md), with the covariance transported accordingly.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "rigcal/camera/camera.h"
 #include "rigcal/estimation/estimation_result.h"
+#include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/uncertainty/table1_prediction.h"
 
 namespace rigcal {
@@ -47,10 +49,24 @@ struct ModelReport {
   std::vector<Eigen::MatrixXd> adjusted_intrinsics_cov;
   // How the estimate was made, e.g. "pixel-level bundle adjustment".
   std::string method;
+  // Model C with a camera on monocular visual odometry: the estimated scale of that
+  // camera's odometry (metres per VO unit) and its standard deviation; NaN otherwise.
+  double scale = std::numeric_limits<double>::quiet_NaN();
+  double sigma_scale = std::numeric_limits<double>::quiet_NaN();
+  // Where each camera's motions came from, e.g. "board (cam0), visual (cam1)"; Model C only.
+  std::string odometry;
   // Frames the estimate left out as outliers, "frame: reason" (pose level: the measurements
   // the chi-square test rejected; pixel level: the views the bundle adjustment rejected,
   // naming the camera, "a" or "b", and the board).
   std::vector<std::string> rejected_frames;
+};
+
+// A camera's monocular visual odometry (cameras that see no board, Model C).
+struct VisualOdometryReport {
+  std::string status;   // VoStatusName: "ok", "no_texture", "no_parallax", "lost", ...
+  std::string message;  // one sentence: what happened, with the figures that decided
+  VoTrackStats stats;
+  std::vector<std::string> skipped_images;  // "path: reason"
 };
 
 struct CameraReport {
@@ -64,6 +80,10 @@ struct CameraReport {
   int num_frames_used = 0;     // frames whose board poses were used
   int num_corners = 0;         // corners used
   std::vector<std::string> rejected_frames;  // "frame: reason"
+  // Where the camera's relative motions for Model C come from: "board" (its board poses) or
+  // "visual" (monocular visual odometry on its images; `vo` then holds the figures).
+  std::string odometry = "board";
+  VisualOdometryReport vo;
   // For the plots: reprojection residuals (px) and observed corner pixels (subsampled).
   std::vector<Eigen::Vector2d> residuals;
   std::vector<Eigen::Vector2d> corner_pixels;

@@ -1,0 +1,64 @@
+#include "calibrate_test_util.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "rigcal/cli/calibrate_command.h"
+#include "rigcal/cli/command.h"
+#include "rigcal/geometry/rotation.h"
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/util/atomic_file.h"
+
+namespace rigcal::calibrate_test {
+
+Outcome Calibrate(std::vector<std::string> args) {
+  args.insert(args.begin(), "calibrate");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int status = cli::RunGuarded("calibrate", cli::RunCalibrate,
+                                     static_cast<int>(argv.size()), argv.data());
+  return {status, ::testing::internal::GetCapturedStdout(),
+          ::testing::internal::GetCapturedStderr()};
+}
+
+std::string TestImages(const std::string& set) {
+  return std::string(RIGCAL_TEST_IMAGES_DIR) + "/" + set;
+}
+
+std::string Rendered(const std::string& set) {
+  return std::string(RIGCAL_RENDERED_DIR) + "/" + set;
+}
+
+Json ReadJson(const std::string& path) { return Json::parse(ReadFileToString(path)); }
+
+Rigid3 JsonTransform(const Json& t) {
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = t[r][c].get<double>();
+  }
+  return Rigid3::FromMatrix(m);
+}
+
+ModelError ErrorOf(const Json& model, const Rigid3& truth) {
+  const Rigid3 T = JsonTransform(model["T"]);
+  const Vector6d e = LogSE3(T * truth.Inverse());
+  ModelError err;
+  err.trans_mm = 1e3 * (T.translation - truth.translation).norm();
+  err.rot_deg = RotationDistance(T, truth) * 180.0 / M_PI;
+  for (int i = 0; i < 6; ++i) {
+    err.max_sigmas =
+        std::max(err.max_sigmas, std::abs(e(i)) / std::sqrt(model["cov"][i][i].get<double>()));
+  }
+  return err;
+}
+
+Rigid3 GroundTruth(const std::string& set) {
+  const Camchain gt = ReadCamchainYaml(Rendered(set) + "/groundtruth/camchain.yaml");
+  return *gt.cameras.at(1).T_cn_cnm1;
+}
+
+}  // namespace rigcal::calibrate_test

@@ -1,0 +1,44 @@
+// Helpers of the `rigcal calibrate` end-to-end tests: run the command as the
+// binary does, find the datasets, read results.json and compare a model with
+// the ground truth.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rigcal/geometry/rigid3.h"
+
+namespace rigcal::calibrate_test {
+
+using Json = nlohmann::json;
+
+struct Outcome {
+  int status;
+  std::string out, err;
+};
+
+// `rigcal calibrate ARGS...` in-process, stdout and stderr captured.
+Outcome Calibrate(std::vector<std::string> args);
+
+// The shipped sets (their first few frames) and the full renders of the same
+// scenes made at test time (tests/CMakeLists.txt fixtures).
+std::string TestImages(const std::string& set);
+std::string Rendered(const std::string& set);
+
+Json ReadJson(const std::string& path);
+// A 4x4 JSON matrix as a transform.
+Rigid3 JsonTransform(const Json& t);
+
+// Error of a model's T_cn_cnm1 against the truth, per tangent axis, in units
+// of its own standard deviation (left perturbation: e = Log(T_est T_true^-1)).
+struct ModelError {
+  double trans_mm = 0, rot_deg = 0, max_sigmas = 0;
+};
+ModelError ErrorOf(const Json& model, const Rigid3& truth);
+
+// T_cam1_cam0 of a rendered set's groundtruth/camchain.yaml.
+Rigid3 GroundTruth(const std::string& set);
+
+}  // namespace rigcal::calibrate_test

@@ -1,0 +1,144 @@
+// `rigcal calibrate` on a rig whose second camera sees no board (issue 9):
+// Model C from cam0's board odometry and cam1's monocular visual odometry,
+// with the VO's scale estimated; and the diagnoses when that cannot work.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "calibrate_test_util.h"
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/render/trajectory.h"
+#include "testing/test_util.h"
+
+namespace rigcal {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace calibrate_test;
+
+const char kSet[] = "nonoverlap_board_and_scene";
+
+std::string TrueIntrinsics(const std::string& set_dir) {
+  return set_dir + "/groundtruth/camchain.yaml";
+}
+
+// cam1's centre in the world at `frame_id` (a timestamp), from the ground truth.
+Eigen::Vector3d TrueCam1Centre(const std::string& set_dir, const std::string& frame_id) {
+  const Trajectory rig = ReadPosesCsv(set_dir + "/groundtruth/rig_poses.csv");
+  const Rigid3 T_cam1_cam0 = *ReadCamchainYaml(TrueIntrinsics(set_dir)).cameras.at(1).T_cn_cnm1;
+  for (int k = 0; k < rig.NumFrames(); ++k) {
+    if (std::to_string(rig.timestamps_ns[k]) == frame_id) {
+      return (rig.T_world_rig[k] * T_cam1_cam0.Inverse()).translation;
+    }
+  }
+  ADD_FAILURE() << "frame " << frame_id << " not in the ground truth";
+  return Eigen::Vector3d::Zero();
+}
+
+TEST(CalibrateVisualOdometry, BoardAndSceneSetRecoversExtrinsicsAndScale) {
+  const std::string set = Rendered(kSet);
+  const std::string out = testing::MakeTempDir("calibrate_vo");
+  const Outcome r = Calibrate({set, "--intrinsics", TrueIntrinsics(set), "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("visual odometry ok"), std::string::npos) << r.out;
+  const Json j = ReadJson(out + "/results.json");
+  EXPECT_EQ(j["cameras"][0]["odometry"], "board");
+  ASSERT_EQ(j["cameras"][1]["odometry"], "visual");
+  const Json& vo = j["cameras"][1]["visual_odometry"];
+  EXPECT_EQ(vo["status"], "ok") << vo["message"];
+  EXPECT_EQ(vo["frames_localised"], 120);
+  const Json& models = j["pairs"][0]["models"];
+  EXPECT_EQ(models["A"]["status"], "not_applicable");
+  EXPECT_EQ(models["B"]["status"], "not_applicable");
+  const Json& C = models["C"];
+  ASSERT_EQ(C["status"], "ok") << C.dump();
+  EXPECT_EQ(j["pairs"][0]["recommended"], "C");
+
+  const ModelError e = ErrorOf(C, GroundTruth(kSet));
+  // Scale: one VO unit is the distance between cam1's centres at the two
+  // initialisation frames (odometry/visual_odometry.h).
+  const Json& init = vo["init_frames"];
+  const double true_scale = (TrueCam1Centre(set, init[1].get<std::string>()) -
+                             TrueCam1Centre(set, init[0].get<std::string>()))
+                                .norm();
+  const double scale = C["vo_scale_m_per_unit"].get<double>();
+  const double sigma_scale = C["sigma_vo_scale"].get<double>();
+  const double scale_error = scale / true_scale - 1.0;
+  std::printf("board+scene Model C with VO: translation error %.3f mm, rotation error %.4f deg, "
+              "max %.2f sigma; scale %.6f vs %.6f (%.3f%%, %.2f sigma)\n",
+              e.trans_mm, e.rot_deg, e.max_sigmas, scale, true_scale, 100 * scale_error,
+              std::abs(scale - true_scale) / sigma_scale);
+  EXPECT_LE(e.trans_mm, 10.0);
+  EXPECT_LE(e.rot_deg, 0.2);
+  EXPECT_LE(e.max_sigmas, 3.0);
+  EXPECT_LE(std::abs(scale_error), 0.01);
+  EXPECT_LE(std::abs(scale - true_scale), 3.0 * sigma_scale);
+  // The camchain carries cam1 with the given intrinsics and Model C's extrinsics.
+  const Camchain written = ReadCamchainYaml(out + "/camchain.yaml");
+  EXPECT_LT(TranslationDistance(*written.cameras[1].T_cn_cnm1, JsonTransform(C["T"])), 1e-12);
+}
+
+TEST(CalibrateVisualOdometry, SceneCameraNeedsGivenIntrinsics) {
+  const std::string out = testing::MakeTempDir("calibrate_vo_no_intrinsics");
+  const Outcome r = Calibrate({TestImages(kSet), "--out", out});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cam1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--intrinsics"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "results.json"));
+}
+
+TEST(CalibrateVisualOdometry, BoardOdometryOnlyRejectsASceneCamera) {
+  const std::string set = TestImages(kSet);
+  const std::string out = testing::MakeTempDir("calibrate_vo_board_only");
+  const Outcome r = Calibrate(
+      {set, "--intrinsics", TrueIntrinsics(set), "--odometry", "board", "--out", out});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no board was detected"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--odometry auto"), std::string::npos) << r.err;
+}
+
+TEST(CalibrateVisualOdometry, ObservationsCannotFeedVisualOdometry) {
+  const std::string set = TestImages(kSet);
+  const std::string dir = testing::MakeTempDir("calibrate_vo_observations");
+  const std::string rigcal = std::string(RIGCAL_BINARY_DIR) + "/rigcal";
+  ASSERT_EQ(std::system((rigcal + " detect " + set + " --out " + dir + "/obs > /dev/null 2>&1").c_str()), 0);
+  const Outcome r = Calibrate({"--observations", dir + "/obs", "--target", set + "/target.yaml",
+                               "--intrinsics", TrueIntrinsics(set), "--out", dir + "/out"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("instead of --observations"), std::string::npos) << r.err;
+}
+
+// The same rig and trajectory without the corridor: cam1 sees only the
+// background at infinity, which moves with rotation alone. Visual odometry
+// cannot initialise (no parallax), so Model C is a diagnosis, never a number.
+TEST(CalibrateVisualOdometry, SceneWithoutDepthIsExit3WithDiagnosis) {
+  const std::string dir = testing::MakeTempDir("calibrate_vo_no_parallax");
+  YAML::Node scene = YAML::LoadFile(TestImages(kSet) + "/scene.yaml");
+  scene.remove("planes");
+  scene["trajectory"]["num_frames"] = 24;
+  {
+    std::ofstream f(dir + "/scene.yaml");
+    f << scene;
+  }
+  const std::string rigcal = std::string(RIGCAL_BINARY_DIR) + "/rigcal";
+  ASSERT_EQ(std::system((rigcal + " render " + dir + "/scene.yaml --out " + dir +
+                         "/set > /dev/null 2>&1").c_str()), 0);
+  const Outcome r = Calibrate({dir + "/set", "--intrinsics", TrueIntrinsics(dir + "/set"),
+                               "--out", dir + "/out"});
+  EXPECT_EQ(r.status, 3) << r.err;
+  const Json j = ReadJson(dir + "/out/results.json");
+  EXPECT_EQ(j["cameras"][1]["visual_odometry"]["status"], "no_parallax");
+  const Json& C = j["pairs"][0]["models"]["C"];
+  EXPECT_EQ(C["status"], "unobservable");
+  EXPECT_NE(C["reason"].get<std::string>().find("Translate the rig"), std::string::npos) << C;
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "out" / "camchain.yaml"));
+}
+
+}  // namespace
+}  // namespace rigcal
