@@ -1,6 +1,7 @@
 // `rigcal calibrate` on a rig whose second camera sees no board (issue 9):
 // Model C from cam0's board odometry and cam1's monocular visual odometry,
 // with the VO's scale estimated; and the diagnoses when that cannot work.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,7 +13,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include "calibrate_test_util.h"
+#include "rigcal/geometry/rotation.h"
 #include "rigcal/io/camchain_yaml.h"
+#include "rigcal/io/dataset.h"
+#include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/render/trajectory.h"
 #include "testing/test_util.h"
 
@@ -74,14 +78,50 @@ TEST(CalibrateVisualOdometry, BoardAndSceneSetRecoversExtrinsicsAndScale) {
               "max %.2f sigma; scale %.6f vs %.6f (%.3f%%, %.2f sigma)\n",
               e.trans_mm, e.rot_deg, e.max_sigmas, scale, true_scale, 100 * scale_error,
               std::abs(scale - true_scale) / sigma_scale);
-  EXPECT_LE(e.trans_mm, 10.0);
-  EXPECT_LE(e.rot_deg, 0.2);
+  // Issue 9 asks for 10 mm, 0.2 deg and a 1% scale; measured 0.074 mm, 0.001 deg, 0.016%.
+  EXPECT_LE(e.trans_mm, 1.0);
+  EXPECT_LE(e.rot_deg, 0.02);
   EXPECT_LE(e.max_sigmas, 3.0);
-  EXPECT_LE(std::abs(scale_error), 0.01);
+  EXPECT_LE(std::abs(scale_error), 0.002);
   EXPECT_LE(std::abs(scale - true_scale), 3.0 * sigma_scale);
   // The camchain carries cam1 with the given intrinsics and Model C's extrinsics.
   const Camchain written = ReadCamchainYaml(out + "/camchain.yaml");
   EXPECT_LT(TranslationDistance(*written.cameras[1].T_cn_cnm1, JsonTransform(C["T"])), 1e-12);
+}
+
+// The odometry alone on cam1 of the rendered set: the rotation of every
+// motion (consecutive frames and frames 10, 15, 20 apart) against the truth.
+TEST(CalibrateVisualOdometry, OdometryAloneRotationErrorPerMotion) {
+  const std::string set = Rendered(kSet);
+  const Dataset dataset = DiscoverDataset(set);
+  std::vector<std::string> ids, paths;
+  for (const DatasetFrame& f : dataset.frames) {
+    ids.push_back(f.id);
+    paths.push_back(f.image_paths.at(1));
+  }
+  const Camchain truth = ReadCamchainYaml(TrueIntrinsics(set));
+  const Camera camera = ToCamera(truth.cameras.at(1).intrinsics, "camchain");
+  const VisualOdometryResult vo = RunMonocularOdometry(camera, ids, paths);
+  ASSERT_EQ(vo.status, VoStatus::kOk) << vo.message;
+  const Trajectory rig = ReadPosesCsv(set + "/groundtruth/rig_poses.csv");
+  ASSERT_EQ(rig.NumFrames(), static_cast<int>(ids.size()));
+  const Rigid3 T_cam0_cam1 = truth.cameras.at(1).T_cn_cnm1->Inverse();
+  for (int step : {1, 10, 15, 20}) {
+    std::vector<double> errors_deg;
+    for (size_t k = 0; k + step < ids.size(); ++k) {
+      const Rigid3 M_true = (rig.T_world_rig[k] * T_cam0_cam1).Inverse() *
+                            (rig.T_world_rig[k + step] * T_cam0_cam1);
+      const Rigid3 M_vo = vo.T_world_cam[k].Inverse() * vo.T_world_cam[k + step];
+      errors_deg.push_back(RotationDistance(M_vo, M_true) * 180.0 / M_PI);
+    }
+    std::sort(errors_deg.begin(), errors_deg.end());
+    const double median = errors_deg[errors_deg.size() / 2];
+    std::printf("VO on the rendered corridor, motions %d frames apart: rotation error median "
+                "%.4f deg, max %.4f deg (%zu motions)\n",
+                step, median, errors_deg.back(), errors_deg.size());
+    // Issue 9 asks for <= 0.1 deg; measured 0.0006-0.0017 deg.
+    EXPECT_LE(median, 0.02) << step;
+  }
 }
 
 TEST(CalibrateVisualOdometry, SceneCameraNeedsGivenIntrinsics) {
