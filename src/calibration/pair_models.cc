@@ -81,7 +81,6 @@ BoardPair BestBoardPair(const CameraBoardPoses& a, const CameraBoardPoses& b,
 // Minimum number of measurements each model needs before it is attempted.
 constexpr int kMinPosePairs = 1;
 constexpr int kMinPosePairsB = 2;
-constexpr int kMinMotions = 2;
 
 // Pixel-level maximum likelihood for Models A (kIndependent: a board pose per
 // frame) and B (kRigid: static boards, the board-to-board transform an

@@ -24,6 +24,9 @@ struct PairCamera {
   const VisualOdometryResult* vo = nullptr;
 };
 
+// Fewest relative motions Model C is attempted with (board or visual odometry).
+constexpr int kMinMotions = 2;
+
 // Models A, B and C for cameras a and b.
 PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
                          const CalibrateOptions& options);

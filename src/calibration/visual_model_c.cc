@@ -23,7 +23,6 @@
 namespace rigcal::internal {
 namespace {
 
-constexpr int kMinMotions = 2;
 // Relative sigma of the scale prior that makes the VO's joint motion covariance
 // positive definite (in the VO's gauge the initial baseline is exact, so the
 // joint covariance is singular along a global rescaling). Small, because the
@@ -32,7 +31,7 @@ constexpr int kMinMotions = 2;
 // the ~1e-3 the data gives.
 constexpr double kVoScalePriorSigma = 1e-4;
 
-// The board of `poses` with the most usable poses in frames `keep` accepts.
+// The board of `poses` with the most usable poses in the frames of `localised`.
 int BestBoard(const CameraBoardPoses& poses, const std::map<std::string, int>& localised) {
   std::map<int, int> count;
   for (const BoardPose& p : poses.poses) {

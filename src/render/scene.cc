@@ -372,7 +372,7 @@ void ReadTrajectory(const MapReader& top, const std::string& source, const std::
                     Scene* scene) {
   const YAML::Node node = top.Get("trajectory");
   if (!node.IsMap() || !node["type"]) {
-    throw InputError(source, "trajectory.type", "missing; expected listed or sweep" + LineOf(node));
+    throw InputError(source, "trajectory.type", "missing; expected listed, sweep or smooth" + LineOf(node));
   }
   const std::string type = node["type"].IsScalar() ? node["type"].Scalar() : "";
   if (type == "listed") {
