@@ -5,9 +5,9 @@
 #include <sstream>
 #include <unordered_map>
 
-#include <opencv2/imgcodecs.hpp>
 
 #include "pipeline.h"
+#include "rigcal/detection/board_detector.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
@@ -97,14 +97,12 @@ VisualOdometryResult RunMonocularOdometry(const Camera& camera,
   const int count = static_cast<int>(frame_ids.size());
   vo::Pipeline pipeline(camera, options, count);
   for (int i = 0; i < count; ++i) {
+    // The detector's reader: a truncated PNG or JPEG is skipped here as it
+    // is there (imread would decode its first part and fill the rest grey).
     cv::Mat image;
-    try {
-      image = cv::imread(image_paths[i], cv::IMREAD_GRAYSCALE);
-    } catch (const cv::Exception&) {
-      image.release();
-    }
-    if (image.empty()) {
-      result.skipped_images.push_back(image_paths[i] + ": not a readable image");
+    std::string problem;
+    if (!ReadGrayImage(image_paths[i], &image, &problem)) {
+      result.skipped_images.push_back(image_paths[i] + ": not a readable image (" + problem + ")");
       continue;
     }
     if (image.cols != camera.width || image.rows != camera.height) {

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rigcal/odometry/visual_odometry.h"
+#include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
 #include "rigcal/util/random.h"
 #include "testing/test_util.h"
@@ -130,16 +131,21 @@ TEST(VoDiagnosis, UnreadableImagesAreSkippedAndNamed) {
   testing::WriteTextFile(paths[12], "not an image");
   paths[20] = dir + "/missing.png";
   cv::imwrite(paths[28], cv::Mat(100, 100, CV_8U, cv::Scalar(0)));
+  // A truncated PNG: imread would decode its top and fill the rest with grey.
+  const std::string png = ReadFileToString(paths[33]);
+  testing::WriteTextFile(paths[33], png.substr(0, png.size() / 2));
   const VisualOdometryResult result = RunMonocularOdometry(camera, ids, paths);
   std::cout << VoStatusName(result.status) << ": " << result.message << "\n";
   ASSERT_EQ(result.status, VoStatus::kOk) << result.message;
-  ASSERT_EQ(result.skipped_images.size(), 3u);
-  EXPECT_TRUE(Contains(result.skipped_images[0], paths[12] + ": not a readable image"));
+  ASSERT_EQ(result.skipped_images.size(), 4u);
+  EXPECT_TRUE(Contains(result.skipped_images[0], paths[12] + ": not a readable image (not a decodable image)"));
   EXPECT_TRUE(Contains(result.skipped_images[1], "missing.png"));
   EXPECT_TRUE(Contains(result.skipped_images[2], "100x100 pixels, the camera is 752x480"));
-  EXPECT_TRUE(Contains(result.message, "3 images skipped")) << result.message;
-  EXPECT_EQ(result.stats.frames_read, 37);
-  EXPECT_EQ(result.stats.frames_localised, 37);
+  EXPECT_TRUE(Contains(result.skipped_images[3], paths[33] + ": not a readable image (truncated PNG"));
+  EXPECT_TRUE(Contains(result.message, "4 images skipped")) << result.message;
+  EXPECT_EQ(result.stats.frames_read, 36);
+  EXPECT_EQ(result.stats.frames_localised, 36);
+  EXPECT_FALSE(result.localised[33]);
   EXPECT_FALSE(result.localised[12]);
   EXPECT_FALSE(result.localised[20]);
   EXPECT_TRUE(result.localised[21]);
