@@ -3,7 +3,8 @@ add_library(calibrate_test_util STATIC calibrate_test_util.cc)
 target_link_libraries(calibrate_test_util PUBLIC rigcal_cli rigcal_calibration
                       nlohmann_json::nlohmann_json GTest::gtest)
 target_compile_definitions(calibrate_test_util PRIVATE
-  RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}" RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}")
+  RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}" RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}"
+  RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 rigcal_set_warnings(calibrate_test_util)
 
 rigcal_add_test(calibration calibrate_command_test

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
@@ -23,6 +26,15 @@ Outcome Calibrate(std::vector<std::string> args) {
                                      static_cast<int>(argv.size()), argv.data());
   return {status, ::testing::internal::GetCapturedStdout(),
           ::testing::internal::GetCapturedStderr()};
+}
+
+Outcome CalibrateBinary(const std::vector<std::string>& args, const std::string& log_prefix) {
+  std::string command = "'" + std::string(RIGCAL_BINARY_DIR) + "/rigcal' calibrate";
+  for (const std::string& a : args) command += " '" + a + "'";
+  command += " > '" + log_prefix + ".out' 2> '" + log_prefix + ".err'";
+  const int raw = std::system(command.c_str());
+  const int status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+  return {status, ReadFileToString(log_prefix + ".out"), ReadFileToString(log_prefix + ".err")};
 }
 
 std::string TestImages(const std::string& set) {

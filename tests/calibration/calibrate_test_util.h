@@ -21,6 +21,11 @@ struct Outcome {
 
 // `rigcal calibrate ARGS...` in-process, stdout and stderr captured.
 Outcome Calibrate(std::vector<std::string> args);
+// The same through the rigcal binary of this build, in a process of its own
+// (what a user runs; byte-identical output is promised run to run, not for
+// two runs inside one process, whose heap layouts differ). stdout and stderr
+// go through `log_prefix`.out/.err.
+Outcome CalibrateBinary(const std::vector<std::string>& args, const std::string& log_prefix);
 
 // The shipped sets (their first few frames) and the full renders of the same
 // scenes made at test time (tests/CMakeLists.txt fixtures).

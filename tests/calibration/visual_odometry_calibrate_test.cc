@@ -18,6 +18,7 @@
 #include "rigcal/io/dataset.h"
 #include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/render/trajectory.h"
+#include "rigcal/util/atomic_file.h"
 #include "testing/test_util.h"
 
 namespace rigcal {
@@ -45,10 +46,31 @@ Eigen::Vector3d TrueCam1Centre(const std::string& set_dir, const std::string& fr
   return Eigen::Vector3d::Zero();
 }
 
+// The rigcal binary's `calibrate` of the full board+scene render into
+// MakeTempDir(name), run once per name and test binary (about 20 s each).
+struct VoRun {
+  std::string out;
+  Outcome outcome;
+};
+const VoRun& CalibrateBoardAndScene(const std::string& name) {
+  static std::map<std::string, VoRun> runs;
+  auto it = runs.find(name);
+  if (it == runs.end()) {
+    const std::string set = Rendered(kSet);
+    VoRun run;
+    run.out = testing::MakeTempDir(name);
+    run.outcome = CalibrateBinary({set, "--intrinsics", TrueIntrinsics(set), "--out", run.out},
+                                  run.out + "_log");
+    it = runs.emplace(name, run).first;
+  }
+  return it->second;
+}
+
 TEST(CalibrateVisualOdometry, BoardAndSceneSetRecoversExtrinsicsAndScale) {
   const std::string set = Rendered(kSet);
-  const std::string out = testing::MakeTempDir("calibrate_vo");
-  const Outcome r = Calibrate({set, "--intrinsics", TrueIntrinsics(set), "--out", out});
+  const VoRun& run = CalibrateBoardAndScene("calibrate_vo_a");
+  const std::string& out = run.out;
+  const Outcome& r = run.outcome;
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("visual odometry ok"), std::string::npos) << r.out;
   const Json j = ReadJson(out + "/results.json");
@@ -87,6 +109,22 @@ TEST(CalibrateVisualOdometry, BoardAndSceneSetRecoversExtrinsicsAndScale) {
   // The camchain carries cam1 with the given intrinsics and Model C's extrinsics.
   const Camchain written = ReadCamchainYaml(out + "/camchain.yaml");
   EXPECT_LT(TranslationDistance(*written.cameras[1].T_cn_cnm1, JsonTransform(C["T"])), 1e-12);
+}
+
+// Issue 10's determinism on the VO path (KLT, RANSAC, bundle adjustments,
+// Model C with scale): a second run of the binary gives a byte-identical
+// results.json and camchain.yaml (same folder-name length, so the paths in
+// them agree).
+TEST(CalibrateVisualOdometry, SecondRunIsByteIdentical) {
+  const VoRun& a = CalibrateBoardAndScene("calibrate_vo_a");
+  const VoRun& b = CalibrateBoardAndScene("calibrate_vo_b");
+  ASSERT_EQ(a.outcome.status, 0) << a.outcome.err;
+  ASSERT_EQ(b.outcome.status, 0) << b.outcome.err;
+  for (const char* f : {"results.json", "camchain.yaml"}) {
+    const std::string x = ReadFileToString(a.out + "/" + f), y = ReadFileToString(b.out + "/" + f);
+    EXPECT_FALSE(x.empty()) << f;
+    EXPECT_TRUE(x == y) << f << " differs between two runs on the same input";
+  }
 }
 
 // The odometry alone on cam1 of the rendered set: the rotation of every
