@@ -37,4 +37,13 @@ if(RIGCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment under __SANITIZE_ADDRESS__
+  # and switches to its own aligned malloc (offset stored before the block).
+  # Ceres is Debian's uninstrumented build, which allocates with plain malloc:
+  # a matrix Ceres allocates and rigcal frees (ceres::GradientChecker's probe
+  # results) then reads 8 bytes before the block, a heap-buffer-overflow that
+  # is not rigcal's. Keep one allocator on both sides. ASan's malloc does
+  # return 16-byte-aligned blocks on x86-64, and -fsanitize=undefined checks
+  # the alignment of every Eigen access, so this hides nothing.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()

@@ -7,9 +7,19 @@ target_compile_definitions(rigcal_testing PRIVATE RIGCAL_BINARY_DIR="${PROJECT_B
 # first frames), made once per test run into the build tree by the product's
 # own renderer; tests that need them declare FIXTURES_REQUIRED rendered_<set>.
 set(RIGCAL_RENDERED_DIR "${PROJECT_BINARY_DIR}/rendered")
+# The renderer the fixtures run: this build's rigcal, unless RIGCAL_RENDERER
+# names another one (tools/sanitize.sh passes the Release build's, since a
+# full render under ASan takes minutes per set; the renderer's own tests still
+# run under the sanitizers). The output is the same: the renderer is deterministic.
+set(RIGCAL_RENDERER "" CACHE FILEPATH "rigcal binary the render fixtures run (default: this build's)")
+if(RIGCAL_RENDERER)
+  set(RIGCAL_RENDER_COMMAND "${RIGCAL_RENDERER}")
+else()
+  set(RIGCAL_RENDER_COMMAND rigcal)
+endif()
 foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap_board_and_scene)
   add_test(NAME render/full_${set}
-    COMMAND rigcal render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
+    COMMAND ${RIGCAL_RENDER_COMMAND} render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
             --out ${RIGCAL_RENDERED_DIR}/${set} --force)
   set_tests_properties(render/full_${set} PROPERTIES FIXTURES_SETUP rendered_${set})
 endforeach()

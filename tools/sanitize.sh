@@ -10,6 +10,9 @@
 #  - simulation/*: the Monte Carlo and paper-scenario suites, thousands of Ceres
 #    solves over synthetic data that the other suites already cover;
 #  - the benchmarks in tools/bench (not tests).
+# The full-length render fixtures (render/full_*, detection/render_*) run the
+# Release build's rigcal (./build/rigcal, when tools/build.sh has made it):
+# under ASan each takes minutes. The renderer's own tests still run here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${RIGCAL_JOBS:-$(nproc)}"
@@ -17,7 +20,13 @@ generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 [ -f build-asan/CMakeCache.txt ] && generator=()
 start=$(date +%s)
-cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGCAL_SANITIZE=ON
+renderer=""
+[ -x build/rigcal ] && renderer="$PWD/build/rigcal"
+# -g1: line tables and function names, enough for the sanitizers' stack
+# traces, and a quicker build than -g's full debug information.
+cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGCAL_SANITIZE=ON \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DRIGCAL_RENDERER="$renderer"
 # The tests and the binary only (tools/bench is not run here).
 targets=(all)
 if [ -f build-asan/build.ninja ]; then

@@ -29,13 +29,13 @@ rigcal_add_test(detection detect_command_test SRCS detect_command_test.cc
 # (scenes/aprilgrid_1bit_*.yaml, clean and noisy).
 foreach(set fisheye_aprilgrid degenerate_translation)
   add_test(NAME detection/render_${set}
-    COMMAND rigcal render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
+    COMMAND ${RIGCAL_RENDER_COMMAND} render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
             --out ${RIGCAL_RENDERED_DIR}/detection_${set} --force)
   set_tests_properties(detection/render_${set} PROPERTIES FIXTURES_SETUP detection_rendered_${set})
 endforeach()
 foreach(scene aprilgrid_1bit_clean aprilgrid_1bit_noisy)
   add_test(NAME detection/render_${scene}
-    COMMAND rigcal render ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.yaml
+    COMMAND ${RIGCAL_RENDER_COMMAND} render ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.yaml
             --out ${RIGCAL_RENDERED_DIR}/detection_${scene} --force)
   set_tests_properties(detection/render_${scene} PROPERTIES FIXTURES_SETUP detection_rendered_${scene})
 endforeach()

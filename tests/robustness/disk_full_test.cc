@@ -64,6 +64,10 @@ void FillUp(const std::string& path, size_t keep) {
 }
 
 TEST(DiskFull, TinyTmpfsKeepsTheEarlierOutput) {
+  // A run that died while the tmpfs was mounted (a sanitizer abort, a kill)
+  // left it mounted, and MakeTempDir could not clear the folder: detach it.
+  const std::string stale = std::string(RIGCAL_BINARY_DIR) + "/test_tmp/disk_full_tmpfs/mnt";
+  if (geteuid() == 0) ::umount2(stale.c_str(), MNT_DETACH);
   const std::string dir = testing::MakeTempDir("disk_full_tmpfs");
   const TinyTmpfs tmpfs(dir + "/mnt");
   if (!tmpfs.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
