@@ -13,7 +13,7 @@ cd "$(dirname "$0")/../.."
 seconds="${1:-60}"
 [ $# -gt 0 ] && shift
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_target_yaml fuzz_camchain_yaml fuzz_observations_csv fuzz_image_detect)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_target_yaml fuzz_camchain_yaml fuzz_scene_yaml fuzz_observations_csv fuzz_image_detect)
 jobs="${RIGCAL_JOBS:-2}"
 
 generator=()

@@ -1,0 +1,48 @@
+# Test scene of the detection tests (tests/detection/CMakeLists.txt renders
+# it at test time): the EuRoC-like stereo rig of test_images/stereo_aprilgrid
+# (752x480 pinhole-radtan) before a 6x6 grid of stock tag36h11 tags (1-bit
+# border, no corner squares: the apriltag flavour), with blur 0.6 px and noise 2 grey levels.
+seed: 212
+camchain:
+  cam0:
+    camera_model: pinhole
+    intrinsics: [458.654, 457.296, 367.215, 248.375]
+    distortion_model: radtan
+    distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]
+    resolution: [752, 480]
+  cam1:
+    camera_model: pinhole
+    intrinsics: [457.587, 456.134, 379.999, 255.238]
+    distortion_model: radtan
+    distortion_coeffs: [-0.28368365, 0.07451284, -0.00010473, -3.555e-05]
+    resolution: [752, 480]
+    T_cn_cnm1:
+    - [0.999997256478, 0.002312067192, 0.000376008102, -0.110073808127]
+    - [-0.002317135723, 0.999898048507, 0.014089835847, 0.000399121547]
+    - [-0.000343393121, -0.014090668453, 0.999900662638, -0.000853702503]
+    - [0.0, 0.0, 0.0, 1.0]
+target:
+  target_type: 'aprilgrid'
+  tagCols: 6
+  tagRows: 6
+  tagSize: 0.088
+  tagSpacing: 0.3
+  tagBorderBits: 1
+boards:
+  - id: 0
+    T_world_board: {rotation: [3.141592653589793, 0, 0], translation: [-0.275, 0.33, 1.1]}
+    flavour: apriltag
+trajectory:
+  type: sweep
+  num_frames: 8
+  start_time_ns: 1403709385000000000
+  frame_period_ns: 50000000
+  pivot: [0.055, 0.0, 1.1]
+  max_tilt: 0.6
+  max_roll: 0.5
+  translation_jitter: [0.15, 0.1, 0.3]
+  min_visible_fraction: 0.6
+image:
+  blur_sigma: 0.6
+  noise_sigma: 2.0
+  vignetting: 0.25
