@@ -116,10 +116,11 @@ TEST(Calibrate, SameInputGivesByteIdenticalResults) {
   // alignment of their buffers.)
   const std::string a = testing::MakeTempDir("calibrate_det_a");
   const std::string b = testing::MakeTempDir("calibrate_det_b");
-  const std::string rigcal = std::string(RIGCAL_BINARY_DIR) + "/rigcal calibrate " +
-                             TestImages("stereo_aprilgrid");
-  ASSERT_EQ(std::system((rigcal + " --threads 2 --out " + a + " > /dev/null 2>&1").c_str()), 0);
-  ASSERT_EQ(std::system((rigcal + " --threads 2 --out " + b + " > /dev/null 2>&1").c_str()), 0);
+  for (const std::string& out : {a, b}) {
+    const Outcome r =
+        CalibrateBinary({TestImages("stereo_aprilgrid"), "--threads", "2", "--out", out}, out + "_log");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
   for (const char* f : {"results.json", "camchain.yaml", "stereo_cam0_cam1.yaml"}) {
     const std::string x = ReadFileToString(a + "/" + f), y = ReadFileToString(b + "/" + f);
     EXPECT_FALSE(x.empty()) << f;
