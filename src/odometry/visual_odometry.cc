@@ -5,7 +5,6 @@
 #include <sstream>
 #include <unordered_map>
 
-
 #include "pipeline.h"
 #include "rigcal/detection/board_detector.h"
 #include "rigcal/util/error.h"
