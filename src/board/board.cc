@@ -242,6 +242,17 @@ TargetSet::TargetSet(std::vector<Board> boards) : boards_(std::move(boards)) {
   }
 }
 
+TargetSet TargetSet::WithCopy(int board_id, int copy_id) const {
+  const Board* original = FindBoardById(board_id);
+  RIGCAL_CHECK(original != nullptr) << "no board " << board_id;
+  RIGCAL_CHECK(FindBoardById(copy_id) == nullptr) << "board id " << copy_id << " is taken";
+  TargetSet out = *this;  // already validated; the copy shares its tag ids on purpose
+  Board copy = *original;
+  copy.id_ = copy_id;
+  out.boards_.push_back(copy);
+  return out;
+}
+
 const Board& TargetSet::board(int index) const {
   RIGCAL_CHECK(index >= 0 && index < NumBoards())
       << "board index " << index << " out of range (" << NumBoards() << " boards)";

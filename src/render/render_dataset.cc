@@ -63,7 +63,7 @@ void PrepareOutDir(const std::string& out_dir, int num_cameras, bool overwrite) 
       }
     }
     for (const char* name : {"camchain.yaml", "rig_poses.csv", "boards.csv", "board_to_board.csv",
-                             "cam_board_poses.csv", "corners.csv", "planes.csv"}) {
+                             "cam_board_poses.csv", "corners.csv", "planes.csv", "board_prints.csv"}) {
       fs::remove(fs::path(out_dir) / "groundtruth" / name, ec);
     }
   }
@@ -99,6 +99,22 @@ long long WriteGroundTruth(const Scene& scene, const Trajectory& trajectory,
     }
   }
   WriteFileAtomically((gt / "boards.csv").string(), boards_csv);
+  std::string extra_csv;  // copies and moves, only for scenes that have them
+  for (const SceneBoard& sb : scene.boards) {
+    for (const Rigid3& T : sb.copies) {
+      extra_csv += std::to_string(sb.board.id()) + ",copy,0," + PoseFields(T) + "\n";
+    }
+    if (sb.moved_from_frame >= 0) {
+      extra_csv += std::to_string(sb.board.id()) + ",moved," + std::to_string(sb.moved_from_frame) +
+                   "," + PoseFields(sb.T_world_board_moved) + "\n";
+    }
+  }
+  if (!extra_csv.empty()) {
+    WriteFileAtomically((gt / "board_prints.csv").string(),
+                        "# board_id,kind,from_frame,tx,ty,tz,qx,qy,qz,qw  (T_world_board of a "
+                        "further print, or of a board moved from that frame on)\n" +
+                            extra_csv);
+  }
   WriteFileAtomically((gt / "board_to_board.csv").string(), b2b_csv);
   if (!scene.planes.empty()) {
     std::string planes_csv =
@@ -192,7 +208,7 @@ RenderSummary RenderDataset(const Scene& scene, const RenderOptions& options,
       num_frames, std::vector<std::vector<CornerTruth>>(num_cameras));
   for (int f = 0; f < num_frames; ++f) {
     for (int c = 0; c < num_cameras; ++c) {
-      views[f][c] = BoardViews(scene, textures, c, trajectory.T_world_rig[f]);
+      views[f][c] = BoardViews(scene, textures, c, trajectory.T_world_rig[f], f);
     }
   }
 

@@ -224,7 +224,8 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
   std::map<int, SceneBoard> by_id;
   for (size_t i = 0; i < boards.size(); ++i) {
     const std::string field = "boards[" + std::to_string(i) + "]";
-    MapReader entry(boards[i], source, field, {"id", "T_world_board", "flavour", "margin"});
+    MapReader entry(boards[i], source, field,
+                    {"id", "T_world_board", "flavour", "margin", "copies", "moved"});
     const int id = static_cast<int>(entry.Int("id", 0, true));
     const Board* board = scene->targets.FindBoardById(id);
     if (!board) {
@@ -260,6 +261,25 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
         params.tag_border_bits = 1;
         sb.board = MakeAprilGrid(params, board->id());
       }
+    }
+    if (entry.Has("copies")) {
+      const YAML::Node copies = entry.Get("copies");
+      if (!copies.IsSequence()) {
+        throw InputError(source, field + ".copies", "expected a list of poses" + LineOf(copies));
+      }
+      for (size_t k = 0; k < copies.size(); ++k) {
+        sb.copies.push_back(
+            ReadPose(copies[k], source, field + ".copies[" + std::to_string(k) + "]"));
+      }
+    }
+    if (entry.Has("moved")) {
+      MapReader moved(entry.Get("moved"), source, field + ".moved", {"from_frame", "T_world_board"});
+      sb.moved_from_frame = static_cast<int>(moved.Int("from_frame", 0, true));
+      if (sb.moved_from_frame < 0) {
+        throw InputError(source, field + ".moved.from_frame", "expected a frame index >= 0");
+      }
+      sb.T_world_board_moved =
+          ReadPose(moved.Get("T_world_board"), source, field + ".moved.T_world_board");
     }
     sb.texture.margin = entry.Double("margin", -1.0);
     if (entry.Has("margin") && sb.texture.margin < 0.0) {
@@ -490,13 +510,18 @@ std::vector<BoardTexture> MakePlaneTextures(const Scene& scene) {
 
 std::vector<BoardView> BoardViews(const Scene& scene,
                                   const std::vector<BoardTexture>& board_textures, int camera,
-                                  const Rigid3& T_world_rig) {
+                                  const Rigid3& T_world_rig, int frame) {
   RIGCAL_CHECK_EQ(board_textures.size(), scene.boards.size());
   const Rigid3 T_cam_world = scene.T_cam_rig[camera] * T_world_rig.Inverse();
   std::vector<BoardView> views;
   for (size_t b = 0; b < scene.boards.size(); ++b) {
     views.push_back(
-        {&scene.boards[b].board, &board_textures[b], T_cam_world * scene.boards[b].T_world_board});
+        {&scene.boards[b].board, &board_textures[b], T_cam_world * scene.boards[b].PoseAt(frame)});
+  }
+  for (size_t b = 0; b < scene.boards.size(); ++b) {
+    for (const Rigid3& T_world_copy : scene.boards[b].copies) {
+      views.push_back({&scene.boards[b].board, &board_textures[b], T_cam_world * T_world_copy});
+    }
   }
   return views;
 }

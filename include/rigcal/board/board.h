@@ -132,6 +132,7 @@ class Board {
  private:
   friend Board MakeAprilGrid(const AprilGridParams& params, int board_id);
   friend Board MakeCheckerboard(const CheckerboardParams& params, int board_id);
+  friend class TargetSet;  // WithCopy renames a copy
   Board() = default;
 
   BoardType type_ = BoardType::kAprilGrid;
@@ -161,6 +162,11 @@ class TargetSet {
   const Board* FindBoardByTagId(int tag_id) const;
   // The board with this board id, or nullptr.
   const Board* FindBoardById(int board_id) const;
+  // This set plus a second print of board `board_id` under the new id `copy_id` (same tag
+  // ids and geometry): for rigs whose cameras each face their own print of one board.
+  // FindBoardByTagId still answers with the original. CheckError when board_id is unknown
+  // or copy_id is taken.
+  TargetSet WithCopy(int board_id, int copy_id) const;
 
  private:
   std::vector<Board> boards_;

@@ -14,6 +14,12 @@
 //       flavour: kalibr            # optional, AprilGrids: kalibr (2-bit border, corner
 //                                  #   squares) or apriltag (1-bit border, none)
 //       margin: 0.044              # optional white margin around the pattern, metres
+//       copies:                    # optional: more prints of this board (same tag ids, same
+//         - {rotation: [...], translation: [...]}   # geometry) at these T_world_board poses,
+//                                  #   as when a rig's cameras each face a print of one PDF
+//       moved:                     # optional: the board is moved during the recording:
+//         from_frame: 15           #   frames >= from_frame (0-based) see it at this pose
+//         T_world_board: {rotation: [...], translation: [...]}
 //                                  # A board rendered `apriltag` is written to the
 //                                  #   dataset's target.yaml with tagBorderBits: 1; a target
 //                                  #   board with tagBorderBits: 1 defaults to (and must
@@ -96,6 +102,15 @@ struct SceneBoard {
   Board board;                  // from the target (tag_border_bits as the flavour)
   BoardTextureOptions texture;  // flavour, margin
   Rigid3 T_world_board;         // maps board points into the world
+  std::vector<Rigid3> copies;   // T_world_board of further prints of the same board
+  int moved_from_frame = -1;    // >= 0: from this frame on the board is at T_world_board_moved
+  Rigid3 T_world_board_moved;
+
+  // The board's pose in frame `frame` (-1: its initial pose).
+  const Rigid3& PoseAt(int frame) const {
+    return moved_from_frame >= 0 && frame >= moved_from_frame ? T_world_board_moved
+                                                              : T_world_board;
+  }
 };
 
 struct ScenePlane {
@@ -143,10 +158,12 @@ std::vector<BoardTexture> MakePlaneTextures(const Scene& scene);
 
 // The boards and planes as camera `camera` of the rig sees them at rig pose
 // T_world_rig; `board_textures` and `plane_textures` as made above (kept
-// alive by the caller: the views point into them).
+// alive by the caller: the views point into them). Board views come in scene
+// order, then one per copy (SceneBoard::copies), board by board; `frame` picks
+// the pose of a moved board (-1: the initial pose).
 std::vector<BoardView> BoardViews(const Scene& scene,
                                   const std::vector<BoardTexture>& board_textures, int camera,
-                                  const Rigid3& T_world_rig);
+                                  const Rigid3& T_world_rig, int frame = -1);
 std::vector<PlaneView> PlaneViews(const Scene& scene,
                                   const std::vector<BoardTexture>& plane_textures, int camera,
                                   const Rigid3& T_world_rig);
