@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pair_models.h"
+#include "trust_gates.h"
 #include "rigcal/pose/frame_sync.h"
 #include "rigcal/util/error.h"
 
@@ -146,6 +147,37 @@ void AdoptAdjustedIntrinsics(CalibrationReport* report) {
   }
 }
 
+// Empty when both cameras' intrinsics can be trusted; else why not (the pair is then not
+// estimated: extrinsics computed through undetermined intrinsics mean nothing).
+std::string UntrustedIntrinsics(const CalibrationReport& report, int a, int b) {
+  std::string why;
+  for (int i : {a, b}) {
+    const CameraReport& c = report.cameras[i];
+    if (c.intrinsics.status == IntrinsicsStatus::kUnobservable ||
+        c.intrinsics.status == IntrinsicsStatus::kFailed) {
+      why += (why.empty() ? "" : "; ") + c.name + "'s intrinsics are " +
+             IntrinsicsStatusName(c.intrinsics.status);
+    }
+  }
+  return why;
+}
+
+PairReport RefusedPair(int a, int b, const std::string& why) {
+  PairReport pair;
+  pair.camera_a = a;
+  pair.camera_b = b;
+  pair.intrinsics_untrusted = true;
+  for (char model : {'A', 'B', 'C'}) {
+    ModelReport m;
+    m.model = model;
+    m.status = ModelStatus::kUnobservable;
+    m.reason = "not estimated: " + why + " (see cameras)";
+    pair.models.push_back(m);
+  }
+  pair.recommendation = "no model is estimated: " + why + ".";
+  return pair;
+}
+
 }  // namespace
 
 const char* OdometrySourceName(OdometrySource source) {
@@ -156,6 +188,18 @@ const char* OdometrySourceName(OdometrySource source) {
       return "board";
     case OdometrySource::kVisual:
       return "visual";
+  }
+  return "auto";
+}
+
+const char* BoardCopiesName(BoardCopies copies) {
+  switch (copies) {
+    case BoardCopies::kAuto:
+      return "auto";
+    case BoardCopies::kShared:
+      return "shared";
+    case BoardCopies::kPerCamera:
+      return "per-camera";
   }
   return "auto";
 }
@@ -172,6 +216,12 @@ void CalibrateOptions::Check() const {
   }
   if (!(chi2_inflation_threshold >= 1.0)) {
     throw InputError("", "chi2_inflation_threshold", "must be >= 1");
+  }
+  if (!(consistency_alpha > 0.0 && consistency_alpha < 0.5)) {
+    throw InputError("", "consistency_alpha", "must be in (0, 0.5)");
+  }
+  if (!(consistency_max_variance_factor > 1.0)) {
+    throw InputError("", "consistency_max_variance_factor", "must be > 1");
   }
   intrinsics_options.Check();
   pose_options.Check();
@@ -212,6 +262,7 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
     if (uses_vo[i]) {
       cam.camera = GivenCamera(options, obs, i);
       cam.intrinsics_given = true;
+      cam.intrinsics.status = IntrinsicsStatus::kGiven;
       cam.odometry = "visual";
       poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
       poses[i].camera_name = obs.camera_name;
@@ -231,6 +282,8 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
       cam.camera = GivenCamera(options, obs, i);
       cam.intrinsics_given = true;
       poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+      cam.intrinsics.status = IntrinsicsStatus::kGiven;
+      cam.intrinsics.rms_over_expected = internal::RmsOverExpected(obs, poses[i]);
       for (const BoardPose& p : poses[i].poses) {
         if (!p.IsUsable()) {
           cam.rejected_frames.push_back(p.frame_id + ": " + BoardPoseQualityName(p.quality) +
@@ -246,22 +299,20 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
         report.warnings.push_back(obs.camera_name + ": intrinsics calibration failed: " +
                                   r.message);
         cam.camera = r.initial_camera;
+        cam.intrinsics.status = IntrinsicsStatus::kFailed;
+        cam.intrinsics.reasons.push_back(r.message);
         report.cameras.push_back(cam);
         continue;
       }
       cam.camera = r.camera;
       intrinsics_cov[i] = r.covariance;
-      if (r.covariance.size() == 0) {
-        report.warnings.push_back(obs.camera_name +
-                                  ": intrinsics covariance unavailable; the extrinsics' "
-                                  "sigmas treat the intrinsics as exact");
-      }
       const Eigen::VectorXd sd = r.StdDev();
       cam.params_sigma.assign(sd.data(), sd.data() + sd.size());
       for (const RejectedFrame& f : r.rejected) cam.rejected_frames.push_back(f.frame_id + ": " + f.reason);
       // Board poses of every frame with the calibrated intrinsics (the
       // rejected frames come out flagged and are not used).
       poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+      cam.intrinsics = internal::AssessIntrinsics(cam.camera, r.covariance, obs, poses[i]);
     }
     poses[i].camera_name = obs.camera_name;
     cam.reprojection_rms_px = poses[i].RmsPx();
@@ -284,8 +335,11 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
     pair_cameras[i].vo = uses_vo[i] ? &vo[i] : nullptr;
   }
   for (int i = 0; i + 1 < n; ++i) {
+    const std::string untrusted = UntrustedIntrinsics(report, i, i + 1);
     report.pairs.push_back(
-        internal::CalibratePair(input.targets, pair_cameras[i], pair_cameras[i + 1], options));
+        untrusted.empty()
+            ? internal::CalibratePair(input.targets, pair_cameras[i], pair_cameras[i + 1], options)
+            : RefusedPair(i, i + 1, untrusted));
   }
   AdoptAdjustedIntrinsics(&report);
   report.times.extrinsics_s = SecondsSince(t_extrinsics);

@@ -1,6 +1,9 @@
 #include "pair_models.h"
 
+#include "trust_gates.h"
+
 #include <algorithm>
+#include <limits>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -172,6 +175,7 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
   }
   const Rigid3 X = SetEstimate(EstimateModelA(pairs, options.estimator_options), &m);
   ListRejected(names, &m);
+  ApplyConsistencyGate(options, &m);
   m.prediction = PredictModelA(pairs, X);
   if (m.status == ModelStatus::kOk && options.pixel_level) {
     RefineAtPixelLevel(targets, ca, cb, BoardTopology::kIndependent, -1, options, &m);
@@ -202,6 +206,7 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
   m.num_measurements = static_cast<int>(pairs.size());
   const Rigid3 X = SetEstimate(EstimateModelB(pairs, options.estimator_options), &m);
   ListRejected(names, &m);
+  ApplyConsistencyGate(options, &m);
   m.prediction = PredictModelB(pairs, X, m.estimate.T_w_v);
   m.theta = m.prediction.theta;
   if (m.status == ModelStatus::kOk && options.pixel_level) {
@@ -240,6 +245,7 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
     names.push_back(in.frame_ids.at(mp.from) + "->" + in.frame_ids.at(mp.to));
   }
   ListRejected(names, &m);
+  ApplyConsistencyGate(options, &m);
   m.prediction = PredictModelC(in.motions, X);
   return m;
 }
@@ -270,8 +276,49 @@ PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const Pa
   PairReport pair;
   pair.camera_a = a.index;
   pair.camera_b = b.index;
-  pair.models = {RunModelA(targets, a, b, options), RunModelB(targets, a, b, options),
+  const int shared = SharedBoard(a, b);
+  const bool declared = shared >= 0 && options.board_copies == BoardCopies::kPerCamera;
+  ModelReport model_a;
+  if (declared) {
+    model_a.model = 'A';
+    model_a.status = ModelStatus::kNotApplicable;
+    model_a.reason = "--board-copies per-camera: each camera sees its own print of board " +
+                     std::to_string(shared) + ", so there is no common board";
+  } else {
+    model_a = RunModelA(targets, a, b, options);
+  }
+  pair.models = {model_a, RunModelB(targets, a, b, options),
                  a.vo || b.vo ? RunModelCVisual(a, b, options) : RunModelC(a, b, options)};
+  PairEvidence evidence;
+  if (shared >= 0 && (declared || (options.board_copies == BoardCopies::kAuto &&
+                                   pair.models[0].status == ModelStatus::kInconsistent))) {
+    // Camera b's view of the shared board as a second print: Model B on it.
+    const BoardCopySplit split(targets, b, shared);
+    ModelReport model_b = RunModelB(split.targets, a, split.camera, options);
+    evidence.copies_tested = true;
+    evidence.copies_model_b_status = model_b.status;
+    evidence.copies_model_b_chi2_per_dof = model_b.consistency.evaluated && model_b.consistency.dof > 0
+                                      ? model_b.consistency.chi2 / model_b.consistency.dof
+                                      : std::numeric_limits<double>::quiet_NaN();
+    if (declared || model_b.status == ModelStatus::kOk) {
+      pair.board_copies =
+          (declared ? std::string("declared (--board-copies per-camera)")
+                    : std::string("detected")) +
+          ": each camera sees its own print of board " + std::to_string(shared) +
+          " (same tag ids); " + b.observations->camera_name + "'s print is solved as a second board, id " +
+          std::to_string(split.copy_id) + ", by Model B";
+      pair.models[1] = std::move(model_b);
+    }
+  }
+  const ModelReport& ma = pair.models[0];
+  if (shared >= 0 && ma.status == ModelStatus::kInconsistent && pair.board_copies.empty() &&
+      ma.consistency.dof > 0) {
+    evidence.synchronisation = SynchronisationEvidence(
+        a, b, shared, options, ma.consistency.chi2 / ma.consistency.dof);
+  }
+  for (ModelReport& m : pair.models) {
+    if (m.status == ModelStatus::kInconsistent) Diagnose(targets, a, b, options, evidence, &m);
+  }
   Recommend(options, &pair);
   return pair;
 }

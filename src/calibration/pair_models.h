@@ -46,6 +46,45 @@ Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m);
 // estimator rejected; `names[k]` names measurement k.
 void ListRejected(const std::vector<std::string>& names, ModelReport* m);
 
+// The board id that both cameras see (usable poses) in the most common frames, or -1.
+int SharedBoard(const PairCamera& a, const PairCamera& b);
+
+// Camera b with its view of board `board_id` relabelled as a second print of that board
+// (new id copy_id, added to `targets`): what Model B needs when each camera faces its own
+// print of one board. Owns the relabelled data; `camera` points into it.
+struct BoardCopySplit {
+  BoardCopySplit(const TargetSet& original, const PairCamera& b, int board_id);
+  BoardCopySplit(const BoardCopySplit&) = delete;
+  BoardCopySplit& operator=(const BoardCopySplit&) = delete;
+
+  int copy_id = -1;
+  TargetSet targets;
+  CameraObservations observations;
+  CameraBoardPoses poses;
+  PairCamera camera;
+};
+
+// What the pair's tests found, for the diagnoses of its inconsistent models: camera b's
+// view of a shared board treated as a second print (Model B on it), and Model A with
+// camera b's frames shifted (synchronisation).
+struct PairEvidence {
+  bool copies_tested = false;
+  ModelStatus copies_model_b_status = ModelStatus::kNotApplicable;
+  double copies_model_b_chi2_per_dof = 0.0;
+  std::string synchronisation;  // the shift that fits, as a sentence; empty when none
+};
+
+// SynchronisationEvidence (diagnosis.cc): Model A on the shared board with camera b's frames
+// shifted by -2..2 places; the shift that makes the residuals fit, as a sentence, or empty.
+std::string SynchronisationEvidence(const PairCamera& a, const PairCamera& b, int board,
+                                    const CalibrateOptions& options, double chi2_per_dof);
+
+// Fills m->diagnosis for an inconsistent model (diagnosis.cc): the likely causes, those the
+// data support first (each with its test's figures), then the others of the list: two boards
+// with the same ids, a board that moved, unsynchronised cameras, wrong intrinsics.
+void Diagnose(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+              const CalibrateOptions& options, const PairEvidence& evidence, ModelReport* m);
+
 // Chooses the recommended model of `pair` (fills recommended, recommendation, notes).
 void Recommend(const CalibrateOptions& options, PairReport* pair);
 

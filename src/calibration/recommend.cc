@@ -42,6 +42,18 @@ void Recommend(const CalibrateOptions& options, PairReport* pair) {
     const double inflation =
         (std::isfinite(chi2) && chi2 > options.chi2_inflation_threshold) ? std::sqrt(chi2) : 1.0;
     candidates.push_back({m.model, sigma_t, inflation, e.observability.num_weak > 0});
+    if (m.consistency.noise_underestimated) {
+      char buf[400];
+      std::snprintf(buf, sizeof(buf),
+                    "Model %c: chi2/dof %.3g fails the chi-square test at level %g, within the "
+                    "variance factor %.0f that unmodelled per-view errors (lens model, board "
+                    "flatness, timing jitter) explain: the estimate is kept, but its sigmas are "
+                    "likely %.1fx too small.",
+                    m.model, m.consistency.chi2 / m.consistency.dof, m.consistency.alpha,
+                    m.consistency.max_variance_factor,
+                    std::sqrt(m.consistency.chi2 / m.consistency.dof));
+      pair->notes.push_back(buf);
+    }
     // Table I beside the estimator.
     const double pred = m.prediction.sigma_xi_norm, est = e.sigma_xi_norm;
     if (std::isfinite(pred) && std::isfinite(est) && pred > 0 && est > 0) {
@@ -97,8 +109,11 @@ void Recommend(const CalibrateOptions& options, PairReport* pair) {
     return;
   }
   pair->recommended = best->model;
-  std::string text = std::string("lowest translation sigma among the usable models (") + figures +
-                     ").";
+  std::string text =
+      std::string("lowest translation sigma among the usable models (s_t = sqrt(trace Cov(t)), "
+                  "the total of the three sigma_trans, not the table's s|t|, the sigma of the "
+                  "length |t|: ") +
+      figures + ").";
   const ModelReport* c = pair->Model('C');
   const double median_theta_deg =
       c && !c->theta.empty() ? Median(c->theta) * 180.0 / M_PI : 0.0;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pair_models.h"
+#include "trust_gates.h"
 #include "rigcal/estimation/model_ax_xb_scaled.h"
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/geometry/rotation.h"
@@ -155,6 +156,7 @@ ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
   }
   SetEstimate(std::move(e), &m);
   ListRejected(names, &m);
+  ApplyConsistencyGate(options, &m);
   // Table I on the VO camera's motions brought to metres by the estimated scale.
   if (std::isfinite(r.scale) && r.scale > 0.0) {
     std::vector<MotionPair> metric_motions = motions;

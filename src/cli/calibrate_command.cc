@@ -1,6 +1,7 @@
 #include "rigcal/cli/calibrate_command.h"
 
 #include <algorithm>
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -72,15 +73,16 @@ std::vector<fs::path> PrepareOutputFolder(const std::string& out_dir) {
 
 // On exit status 3 only results.json describes OUTDIR: removes the
 // calibration files an earlier successful run left there (camchain.yaml,
-// report.html, stereo_*.yaml), so that no script picks up a calibration the
-// current data does not support. Returns the names removed, sorted.
+// stereo_*.yaml; report.html is rewritten with the refusal banner), so that no
+// script picks up a calibration the current data does not support. Returns the
+// names removed, sorted.
 std::vector<std::string> RemoveStaleCalibrationFiles(const fs::path& out) {
   std::vector<std::string> removed;
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(out, ec)) {
     const std::string name = e.path().filename().string();
     const bool stereo = name.rfind("stereo_", 0) == 0 && e.path().extension() == ".yaml";
-    if (!(name == "camchain.yaml" || name == "report.html" || stereo)) continue;
+    if (!(name == "camchain.yaml" || stereo)) continue;
     std::error_code rm;
     if (e.is_regular_file(rm) && fs::remove(e.path(), rm)) removed.push_back(name);
   }
@@ -118,25 +120,10 @@ CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::st
 }
 
 // The diagnosis line of exit status 3.
-std::string UnobservableMessage(const CalibrationReport& report) {
-  std::string msg = "the data cannot determine the extrinsics";
-  for (const PairReport& p : report.pairs) {
-    if (p.recommended) continue;
-    msg += " of " + report.cameras.at(p.camera_a).name + " -> " +
-           report.cameras.at(p.camera_b).name + ":";
-    bool any = false;
-    for (const ModelReport& m : p.models) {
-      if (m.status == ModelStatus::kNotApplicable) continue;
-      msg += std::string(" Model ") + m.model + " " + ModelStatusName(m.status) +
-             (m.reason.empty() ? "" : " (" + m.reason + ")") + ";";
-      any = true;
-    }
-    if (!any) msg += " no model has data (" + p.recommendation + ");";
-  }
-  for (const std::string& w : report.warnings) {
-    if (w.find("intrinsics calibration failed") != std::string::npos) msg += " " + w + ";";
-  }
-  return msg + " see results.json";
+std::string RefusalMessage(const CalibrationReport& report) {
+  std::string msg = "no calibration written:";
+  for (const std::string& r : report.Refusals()) msg += " " + r + (r.back() == ';' ? "" : ";");
+  return msg + " see results.json and report.html";
 }
 
 // A camera whose every image was skipped cannot be calibrated: say so with
@@ -198,17 +185,22 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
 
   const Clock::time_point t_report = Clock::now();
   const fs::path out(out_dir);
-  if (!report.AllPairsCalibrated()) {
-    WriteFileAtomically((out / "results.json").string(), ResultsJsonString(report));
+  const bool color = isatty(STDOUT_FILENO) != 0;
+  if (!report.Refusals().empty()) {
     const std::vector<std::string> stale = RemoveStaleCalibrationFiles(out);
-    std::cout << ConsoleSummary(report);
+    // The diagnosis only: results.json and report.html (whose banner says that no
+    // calibration was written and why); no camchain.yaml, no stereo files.
+    report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
+    WriteFilesAtomically({{(out / "report.html").string(), HtmlReportString(report)},
+                          {(out / "results.json").string(), ResultsJsonString(report)}});
+    std::cout << ConsoleSummary(report, color);
     if (!stale.empty()) {
       std::string names;
       for (const std::string& f : stale) names += (names.empty() ? "" : ", ") + f;
       std::cerr << "rigcal calibrate: removed the earlier run's " << names << " from "
                 << out_dir << " (they no longer match results.json)\n";
     }
-    std::cerr << "rigcal calibrate: " << UnobservableMessage(report) << "\n";
+    std::cerr << "rigcal calibrate: " << RefusalMessage(report) << "\n";
     return static_cast<int>(ExitCode::kUnobservable);
   }
   // All files are written as one: a full disk or a failing write leaves the
@@ -231,7 +223,7 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   files.emplace_back((out / "report.html").string(), HtmlReportString(report));
   files.emplace_back((out / "results.json").string(), ResultsJsonString(report));
   WriteFilesAtomically(files);
-  std::cout << ConsoleSummary(report);
+  std::cout << ConsoleSummary(report, color);
   std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
               out_dir.c_str());
   std::printf("time: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s, report %.2f s\n",
@@ -251,6 +243,7 @@ int RunCalibrate(int argc, char** argv) {
       "rigcal calibrate");
   std::string dataset_dir, target_path, intrinsics_path, observations_dir, out_dir;
   std::string model = "auto", motion_pairs = "consecutive", odometry = "auto";
+  std::string board_copies = "auto";
   std::vector<std::string> models;
   int threads = 0;
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
@@ -268,6 +261,10 @@ int RunCalibrate(int argc, char** argv) {
                  "Model C motions: auto (default: board odometry, monocular visual odometry for a "
                  "camera that sees no board), board, or visual (visual odometry for every camera "
                  "that sees a board in fewer than 3 frames)");
+  app.add_option("--board-copies", board_copies,
+                 "a board id that two cameras see in the same frames: auto (default: one board, "
+                 "unless the data fit two prints with the same tag ids better), shared (always "
+                 "one board), per-camera (each camera faces its own print)");
   app.add_option("--threads", threads, "detection threads (0: all cores)");
   app.add_option("--out", out_dir, "output folder (created if missing)")->required();
   ParseArgs(app, argc, argv);
@@ -286,6 +283,16 @@ int RunCalibrate(int argc, char** argv) {
     options.odometry = OdometrySource::kVisual;
   } else {
     throw InputError("", "--odometry", "is '" + odometry + "'; expected auto, board or visual");
+  }
+  if (board_copies == "auto") {
+    options.board_copies = BoardCopies::kAuto;
+  } else if (board_copies == "shared") {
+    options.board_copies = BoardCopies::kShared;
+  } else if (board_copies == "per-camera") {
+    options.board_copies = BoardCopies::kPerCamera;
+  } else {
+    throw InputError("", "--board-copies",
+                     "is '" + board_copies + "'; expected auto, shared or per-camera");
   }
   options.Check();
   CalibrationInput input;

@@ -12,6 +12,24 @@ const char* ModelStatusName(ModelStatus status) {
       return "unobservable";
     case ModelStatus::kFailed:
       return "failed";
+    case ModelStatus::kInconsistent:
+      return "inconsistent";
+  }
+  return "failed";
+}
+
+const char* IntrinsicsStatusName(IntrinsicsStatus status) {
+  switch (status) {
+    case IntrinsicsStatus::kOk:
+      return "ok";
+    case IntrinsicsStatus::kWeak:
+      return "weak";
+    case IntrinsicsStatus::kUnobservable:
+      return "unobservable";
+    case IntrinsicsStatus::kGiven:
+      return "given";
+    case IntrinsicsStatus::kFailed:
+      return "failed";
   }
   return "failed";
 }
@@ -28,6 +46,41 @@ bool CalibrationReport::AllPairsCalibrated() const {
     if (!p.recommended) return false;
   }
   return !pairs.empty();
+}
+
+std::vector<std::string> CalibrationReport::Refusals() const {
+  std::vector<std::string> why;
+  for (const CameraReport& c : cameras) {
+    if (c.intrinsics.status == IntrinsicsStatus::kUnobservable) {
+      // The decisive reason (the covariance's singularity is a symptom of the others).
+      const std::vector<std::string>& rs = c.intrinsics.reasons;
+      std::string r = rs.empty() ? "" : rs.back();
+      for (const std::string& s : rs) {
+        if (s.find("one orientation") != std::string::npos) r = s;
+      }
+      why.push_back(c.name + "'s intrinsics are unobservable: " + r +
+                    (c.intrinsics.advice.empty() ? "" : ". " + c.intrinsics.advice));
+    } else if (c.intrinsics.status == IntrinsicsStatus::kFailed) {
+      why.push_back(c.name + "'s intrinsics calibration failed");
+    }
+  }
+  for (const PairReport& p : pairs) {
+    if (p.recommended || p.intrinsics_untrusted) continue;  // the camera line says why
+    std::string s = "no model of " + cameras.at(p.camera_a).name + " -> " +
+                    cameras.at(p.camera_b).name + " is usable:";
+    std::string cause;
+    bool any = false;
+    for (const ModelReport& m : p.models) {
+      if (m.status == ModelStatus::kNotApplicable) continue;
+      s += std::string(any ? "," : "") + " Model " + m.model + " " + ModelStatusName(m.status);
+      any = true;
+      if (cause.empty()) cause = m.diagnosis.empty() ? m.reason : m.diagnosis.front();
+    }
+    s += any ? (cause.empty() ? "" : "; " + cause) : " " + p.recommendation;
+    why.push_back(s);
+  }
+  if (pairs.empty() && cameras.size() > 1) why.push_back("no camera pair was calibrated");
+  return why;
 }
 
 }  // namespace rigcal

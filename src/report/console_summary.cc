@@ -21,18 +21,41 @@ std::string RejectedLine(const std::vector<std::string>& rejected) {
   return out + (rejected.size() > 5 ? " ...\n" : "\n");
 }
 
+// `text` in red (bad) or yellow (weak) on a terminal.
+std::string Paint(const std::string& text, bool color, bool bad) {
+  if (!color) return text;
+  return std::string(bad ? "\033[31m" : "\033[33m") + text + "\033[0m";
+}
+
+bool IsBad(ModelStatus s) {
+  return s == ModelStatus::kInconsistent || s == ModelStatus::kUnobservable ||
+         s == ModelStatus::kFailed;
+}
+
+std::string IntrinsicsColumn(const CameraReport& c) {
+  if (c.intrinsics_given) return "given";
+  return std::string("calibrated, ") + IntrinsicsStatusName(c.intrinsics.status);
+}
+
 }  // namespace
 
-std::string ConsoleSummary(const CalibrationReport& report) {
+std::string ConsoleSummary(const CalibrationReport& report, bool color) {
   std::string out;
   out += "cameras\n";
   out += Format("  %-8s %-15s %9s %9s %9s %9s %8s %7s %s\n", "name", "model", "fx", "fy", "cx",
                 "cy", "rms px", "frames", "intrinsics");
   for (const CameraReport& c : report.cameras) {
-    out += Format("  %-8s %-15s %9.3f %9.3f %9.3f %9.3f %8.3f %7d %s\n", c.name.c_str(),
+    const IntrinsicsStatus q = c.intrinsics.status;
+    const bool bad = q == IntrinsicsStatus::kUnobservable || q == IntrinsicsStatus::kFailed;
+    const bool flagged = bad || q == IntrinsicsStatus::kWeak;
+    out += Format("  %-8s %-15s %9.3f %9.3f %9.3f %9.3f %8.3f %7d ", c.name.c_str(),
                   CameraModelName(c.camera.model_id).c_str(), c.camera.fx(), c.camera.fy(),
-                  c.camera.cx(), c.camera.cy(), c.reprojection_rms_px, c.num_frames_used,
-                  c.intrinsics_given ? "given" : "calibrated");
+                  c.camera.cx(), c.camera.cy(), c.reprojection_rms_px, c.num_frames_used) +
+           (flagged ? Paint(IntrinsicsColumn(c), color, bad) : IntrinsicsColumn(c)) + "\n";
+    if (flagged) {
+      for (const std::string& r : c.intrinsics.reasons) out += "           " + r + "\n";
+      if (!c.intrinsics.advice.empty()) out += "           " + c.intrinsics.advice + "\n";
+    }
     out += RejectedLine(c.rejected_frames);
     if (c.odometry == "visual") {
       const VoTrackStats& t = c.vo.stats;
@@ -59,13 +82,18 @@ std::string ConsoleSummary(const CalibrationReport& report) {
                           ? Format("[%8.3f %8.3f %8.3f]", f.t_mm.x(), f.t_mm.y(), f.t_mm.z())
                           : std::string("-");
       const double s_rot = f.sigma_rot_deg.norm();
-      out += Format("  %c %-6s%-14s %26s %8s %8s %8s %8s/%-8s %7s %5d\n", m.model, eq,
-                    ModelStatusName(m.status), t.c_str(), Num(f.xi_mm).c_str(),
+      const std::string status = Format("%-14s", ModelStatusName(m.status));
+      out += Format("  %c %-6s", m.model, eq) +
+             (IsBad(m.status) ? Paint(status, color, true) : status) +
+             Format(" %26s %8s %8s %8s %8s/%-8s %7s %5d\n", t.c_str(), Num(f.xi_mm).c_str(),
                     Num(f.angle_deg, "%.4f").c_str(), Num(s_rot, "%.4f").c_str(),
                     Num(f.sigma_xi_est_mm).c_str(), Num(f.sigma_xi_pred_mm).c_str(),
                     Num(f.chi2_per_dof, "%.2f").c_str(), m.num_measurements);
       if (m.status != ModelStatus::kOk && !m.reason.empty()) {
         out += "         " + m.reason + "\n";
+      }
+      for (size_t k = 1; k < m.diagnosis.size(); ++k) {
+        out += "         cause " + std::to_string(k + 1) + ": " + m.diagnosis[k] + "\n";
       }
       out += RejectedLine(m.rejected_frames);
       if (std::isfinite(m.scale)) {
@@ -73,10 +101,16 @@ std::string ConsoleSummary(const CalibrationReport& report) {
                       m.scale, m.sigma_scale, 100.0 * m.sigma_scale / m.scale);
       }
     }
+    if (!p.board_copies.empty()) out += "  board copies " + p.board_copies + "\n";
     out += p.recommended ? Format("  recommended: Model %c. ", p.recommended)
                          : std::string("  no model can be recommended. ");
     out += p.recommendation + "\n";
     for (const std::string& n : p.notes) out += "  note: " + n + "\n";
+  }
+  const std::vector<std::string> refusals = report.Refusals();
+  if (!refusals.empty()) {
+    out += "\n" + Paint("no calibration written:", color, true) + "\n";
+    for (const std::string& r : refusals) out += "  " + r + "\n";
   }
   if (!report.warnings.empty()) {
     out += "\nwarnings\n";

@@ -10,6 +10,9 @@ ModelFigures FiguresOf(const ModelReport& m) {
   ModelFigures f;
   if (m.status == ModelStatus::kNotApplicable) return f;
   f.sigma_xi_pred_mm = 1e3 * m.prediction.sigma_xi_norm;
+  if (m.status == ModelStatus::kInconsistent && m.consistency.dof > 0) {
+    f.chi2_per_dof = m.consistency.chi2 / m.consistency.dof;  // the evidence against it
+  }
   if (m.status != ModelStatus::kOk) return f;
   const Rigid3 T = ToCnCnm1(m.estimate);
   const Matrix6d cov = ToCnCnm1Covariance(m.estimate);

@@ -36,6 +36,16 @@ std::string CameraSection(const CameraReport& c) {
                   Escape(CameraModelName(c.camera.model_id)) + " " +
                   std::to_string(c.camera.width) + "x" + std::to_string(c.camera.height) +
                   ", intrinsics " + (c.intrinsics_given ? "given" : "calibrated") + ": ";
+  const IntrinsicsStatus q = c.intrinsics.status;
+  if (!c.intrinsics_given) {
+    const bool bad = q == IntrinsicsStatus::kUnobservable || q == IntrinsicsStatus::kFailed;
+    std::string why;
+    for (const std::string& r : c.intrinsics.reasons) why += (why.empty() ? "" : "; ") + r;
+    if (!c.intrinsics.advice.empty()) why += " \u2014 " + c.intrinsics.advice;
+    h += std::string("<span class=\"") + (q == IntrinsicsStatus::kOk ? "ok" : bad ? "bad" : "weak") +
+         "\">status " + IntrinsicsStatusName(q) + "</span>" + (why.empty() ? "" : ": " + Escape(why)) +
+         "</p>\n<p>";
+  }
   const std::string names = CameraModelParamsInfo(c.camera.model_id);
   h += Escape(names) + " = ";
   for (size_t i = 0; i < c.camera.params.size(); ++i) {
@@ -91,6 +101,10 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
     const bool ok = m.status == ModelStatus::kOk;
     const char* eq = m.model == 'A' ? "AX=B" : m.model == 'B' ? "AX=YB" : "AX=XB";
     std::string diag = m.reason;
+    for (size_t k = 1; k < m.diagnosis.size(); ++k) {
+      diag += (diag.empty() ? "" : "; ") + std::string("cause ") + std::to_string(k + 1) + ": " +
+              m.diagnosis[k];
+    }
     for (const auto& d : m.estimate.observability.directions) diag += (diag.empty() ? "" : "; ") + d;
     if (!m.estimate.observability.advice.empty() && m.status != ModelStatus::kOk) {
       diag += " \u2014 " + m.estimate.observability.advice;
@@ -104,8 +118,11 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
               std::to_string(m.rejected_frames.size()) + " frame(s):";
       for (const std::string& r : m.rejected_frames) diag += " " + r + ";";
     }
-    h += Format("<tr%s><td>%c (%s)</td><td>%s</td>", p.recommended == m.model ? " class=\"rec\"" : "",
-                m.model, eq, ModelStatusName(m.status));
+    const bool bad = m.status == ModelStatus::kInconsistent ||
+                     m.status == ModelStatus::kUnobservable || m.status == ModelStatus::kFailed;
+    h += Format("<tr%s><td>%c (%s)</td><td%s>%s</td>",
+                p.recommended == m.model ? " class=\"rec\"" : "", m.model, eq,
+                bad ? " class=\"bad\"" : "", ModelStatusName(m.status));
     h += ok ? Format("<td>%.3f %.3f %.3f</td>", f.t_mm.x(), f.t_mm.y(), f.t_mm.z()) : "<td>-</td>";
     h += "<td>" + Num(f.xi_mm) + "</td><td>" + Num(f.angle_deg, "%.4f") + "</td>";
     h += ok ? Format("<td>%.3f %.3f %.3f</td><td>%.4f %.4f %.4f</td>", f.sigma_t_mm.x(),
@@ -124,7 +141,9 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
       for (double t : m.theta) theta_deg.push_back(t * internal::kRadToDeg);
     }
   }
-  h += "</table>\n<p class=\"rec\">";
+  h += "</table>\n";
+  if (!p.board_copies.empty()) h += "<p class=\"note\">Board copies " + Escape(p.board_copies) + ".</p>\n";
+  h += "<p class=\"rec\">";
   h += p.recommended ? Format("Recommended: Model %c. ", p.recommended)
                      : std::string("No model can be recommended. ");
   h += Escape(p.recommendation) + "</p>\n";
@@ -173,7 +192,17 @@ std::string HtmlReportString(const CalibrationReport& report) {
       "body{font-family:sans-serif;margin:2em;max-width:1300px}"
       "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #bbb;padding:3px 6px}"
       "tr.rec{background:#e8f4e8}p.rec{font-weight:bold}p.note{color:#8a4b00}"
-      ".plots img{margin:4px;border:1px solid #ddd}</style></head><body>\n";
+      ".plots img{margin:4px;border:1px solid #ddd}"
+      "td.bad,span.bad{color:#b00000;font-weight:bold}span.weak{color:#a06000;font-weight:bold}"
+      "div.banner{background:#b00000;color:#fff;padding:0.8em 1.2em;font-size:110%}"
+      "div.banner li{margin:0.3em 0}</style></head><body>\n";
+  const std::vector<std::string> refusals = report.Refusals();
+  if (!refusals.empty()) {
+    h += "<div class=\"banner\" id=\"refused\"><b>No calibration was written</b> (exit status "
+         "3): the data do not determine a calibration that can be trusted.<ul>";
+    for (const std::string& r : refusals) h += "<li>" + Escape(r) + "</li>";
+    h += "</ul></div>\n";
+  }
   h += "<h1>rigcal calibration report</h1>\n<p>Dataset: " + Escape(report.dataset) +
        "<br>Target: " + Escape(report.target_file) + "</p>\n";
   h += Format("<p>Times: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s.</p>\n",

@@ -46,6 +46,24 @@ Json CameraJson(const CameraReport& c) {
   j["resolution"] = {in.width, in.height};
   j["intrinsics_given"] = c.intrinsics_given;
   j["params_sigma"] = VectorJson(c.params_sigma);
+  const IntrinsicsAssessment& q = c.intrinsics;
+  j["intrinsics_status"] = IntrinsicsStatusName(q.status);
+  if (q.status != IntrinsicsStatus::kGiven && q.status != IntrinsicsStatus::kFailed) {
+    j["intrinsics_assessment"] = {
+        {"relative_sigma", {{"fx", Number(q.rel_sigma_fx)},
+                            {"fy", Number(q.rel_sigma_fy)},
+                            {"cx", Number(q.rel_sigma_cx)},
+                            {"cy", Number(q.rel_sigma_cy)}}},
+        {"tilt_range_deg", {Number(q.tilt_range_x_deg), Number(q.tilt_range_y_deg)}},
+        {"coverage", Number(q.coverage)},
+        {"rms_over_expected", Number(q.rms_over_expected)},
+        {"weak_parameters", q.weak_parameters},
+        {"reasons", q.reasons},
+        {"advice", q.advice}};
+  } else {
+    j["intrinsics_assessment"] = {{"rms_over_expected", Number(q.rms_over_expected)},
+                                  {"reasons", q.reasons}};
+  }
   j["reprojection_rms_px"] = Number(c.reprojection_rms_px);
   j["num_images"] = c.num_images;
   j["num_frames_used"] = c.num_frames_used;
@@ -133,6 +151,15 @@ Json ModelJson(const ModelReport& m) {
     j["sigma_vo_scale"] = Number(m.sigma_scale);
   }
   j["observability"] = ObservabilityJson(e.observability);
+  const ConsistencyTest& t = m.consistency;
+  if (t.evaluated) {
+    j["consistency"] = {{"chi2", Number(t.chi2)},          {"dof", t.dof},
+                        {"threshold", Number(t.threshold)}, {"alpha", Number(t.alpha)},
+                        {"max_variance_factor", Number(t.max_variance_factor)},
+                        {"num_rejected", t.num_rejected},   {"passed", t.passed},
+                        {"noise_underestimated", t.noise_underestimated}};
+  }
+  if (!m.diagnosis.empty()) j["diagnosis"] = m.diagnosis;
   j["message"] = e.message;
   return j;
 }
@@ -168,9 +195,13 @@ std::string ResultsJsonString(const CalibrationReport& report) {
     pj["recommended"] = p.recommended ? Json(std::string(1, p.recommended)) : Json(nullptr);
     pj["recommendation"] = p.recommendation;
     pj["notes"] = p.notes;
+    if (!p.board_copies.empty()) pj["board_copies"] = p.board_copies;
     pairs.push_back(pj);
   }
   j["pairs"] = pairs;
+  const std::vector<std::string> refusals = report.Refusals();
+  j["calibration_written"] = refusals.empty();
+  j["refusals"] = refusals;
   j["warnings"] = report.warnings;
   return j.dump(2) + "\n";
 }

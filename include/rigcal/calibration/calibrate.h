@@ -39,6 +39,18 @@ enum class OdometrySource {
 // "auto", "board", "visual".
 const char* OdometrySourceName(OdometrySource source);
 
+// How a board id that two cameras see in the same frames is read (--board-copies).
+enum class BoardCopies {
+  kAuto,       // one physical board, unless the data say otherwise: when Model A is
+               // inconsistent and Model B on "camera b's copy is another board" passes the
+               // consistency test, the two are taken for two prints with the same tag ids
+  kShared,     // always one physical board (no test)
+  kPerCamera,  // each camera sees its own print: a board id seen by both cameras of a pair
+               // is two boards (Model A does not apply, Model B does)
+};
+// "auto", "shared", "per-camera".
+const char* BoardCopiesName(BoardCopies copies);
+
 struct CalibrateOptions {
   // 0: every applicable model, recommendation by the numbers (auto).
   // 'A', 'B' or 'C': estimate every applicable model, but recommend (and
@@ -64,6 +76,14 @@ struct CalibrateOptions {
   // A model whose chi2 per degree of freedom exceeds this has its sigmas
   // inflated by sqrt(chi2/dof) when models are compared (> 1).
   double chi2_inflation_threshold = 1.5;
+  // Level of the consistency gate's chi-square test (its false-alarm probability per
+  // model, in (0, 0.5)): a model whose residuals exceed the (1 - alpha) quantile is
+  // `inconsistent` and never recommended.
+  double consistency_alpha = 1e-3;
+  // A model that fails the test with chi2/dof up to this is kept (flagged: its sigmas are
+  // underestimated); beyond it, it is `inconsistent` (> 1). See ConsistencyTest.
+  double consistency_max_variance_factor = 50.0;
+  BoardCopies board_copies = BoardCopies::kAuto;
 
   // Throws InputError naming the option and the broken constraint.
   void Check() const;

@@ -23,13 +23,37 @@ namespace rigcal {
 
 // Why a model has no estimate, or what its estimate is worth.
 enum class ModelStatus {
-  kOk,             // estimated; the covariance is trustworthy
+  kOk,             // estimated; passed the consistency test; the covariance is trustworthy
   kNotApplicable,  // the data has no measurements of this model's kind
   kUnobservable,   // measurements exist but cannot determine the extrinsics
   kFailed,         // the estimator failed (see reason)
+  kInconsistent,   // estimated, but its residuals reject the noise model (chi-square test):
+                   // the data contradict the model's assumptions; never recommended
 };
-// "ok", "not_applicable", "unobservable", "failed" (results.json strings).
+// "ok", "not_applicable", "unobservable", "failed", "inconsistent" (results.json strings).
 const char* ModelStatusName(ModelStatus status);
+
+// The chi-square test of a model's pose-level residuals (after outlier rejection) against
+// the noise model, whose pixel sigma each camera's own per-view board fits measured
+// (pose/board_pose.h, PixelNoiseModel::kResiduals): chi2 is compared with the
+// (1 - alpha) quantile of chi2(dof). A model that fails it is `inconsistent` when the
+// excess is gross (chi2/dof above max_variance_factor), or when more than half of its
+// measurements were rejected.
+// A moderate excess is what unmodelled per-view errors (lens model, board flatness,
+// timing jitter) produce on real recordings: the estimate is kept, flagged
+// noise_underestimated, and its sigmas are too small by about sqrt(chi2/dof).
+struct ConsistencyTest {
+  bool evaluated = false;
+  double chi2 = 0.0;
+  int dof = 0;
+  double threshold = 0.0;  // chi2(dof) quantile at 1 - alpha
+  double alpha = 0.0;      // the test's level (false-alarm probability)
+  double max_variance_factor = 0.0;
+  int num_rejected = 0;    // measurements the estimator's outlier test left out
+  int num_measurements = 0;
+  bool passed = true;                // chi2 <= threshold
+  bool noise_underestimated = false; // failed, but within max_variance_factor: kept
+};
 
 struct ModelReport {
   char model = 'A';  // 'A' (AX=B), 'B' (AX=YB) or 'C' (AX=XB)
@@ -59,6 +83,10 @@ struct ModelReport {
   // the chi-square test rejected; pixel level: the views the bundle adjustment rejected,
   // naming the camera, "a" or "b", and the board).
   std::vector<std::string> rejected_frames;
+  // The consistency gate (status kInconsistent when it fails) and, when it failed, the
+  // likely causes, most likely first, each with the evidence found in the data.
+  ConsistencyTest consistency;
+  std::vector<std::string> diagnosis;
 };
 
 // A camera's monocular visual odometry (cameras that see no board, Model C).
@@ -67,6 +95,35 @@ struct VisualOdometryReport {
   std::string message;  // one sentence: what happened, with the figures that decided
   VoTrackStats stats;
   std::vector<std::string> skipped_images;  // "path: reason"
+};
+
+// Whether a camera's calibrated intrinsics are determined by its views (trust gate).
+enum class IntrinsicsStatus {
+  kOk,            // every parameter well determined, plausible values
+  kWeak,          // usable, but some parameters are poorly determined (named)
+  kUnobservable,  // not determined by the views: no calibration is written (exit 3)
+  kGiven,         // given with --intrinsics (their fit to the images is checked by the models)
+  kFailed,        // the calibration itself failed
+};
+// "ok", "weak", "unobservable", "given", "failed".
+const char* IntrinsicsStatusName(IntrinsicsStatus status);
+
+struct IntrinsicsAssessment {
+  IntrinsicsStatus status = IntrinsicsStatus::kOk;
+  // Standard deviations relative to the scale they are judged on: sigma_fx / fx,
+  // sigma_fy / fy, sigma_cx / width, sigma_cy / height (NaN without a covariance).
+  double rel_sigma_fx = 0.0, rel_sigma_fy = 0.0, rel_sigma_cx = 0.0, rel_sigma_cy = 0.0;
+  // Range (max - min) over the used views of the board's tilt about the camera's x and
+  // y axes (angle of the board normal), degrees.
+  double tilt_range_x_deg = 0.0, tilt_range_y_deg = 0.0;
+  // Fraction of a 8 x 6 grid of image cells that hold at least one used corner.
+  double coverage = 0.0;
+  // Reprojection RMS over the detector's expected RMS (sqrt(2) x the median corner
+  // sigma): about 1 when the camera model fits.
+  double rms_over_expected = 0.0;
+  std::vector<std::string> weak_parameters;    // e.g. "fx", "cy"
+  std::vector<std::string> reasons;            // one sentence each, with the figures
+  std::string advice;                          // what views would fix it; empty when ok
 };
 
 struct CameraReport {
@@ -80,6 +137,7 @@ struct CameraReport {
   int num_frames_used = 0;     // frames whose board poses were used
   int num_corners = 0;         // corners used
   std::vector<std::string> rejected_frames;  // "frame: reason"
+  IntrinsicsAssessment intrinsics;           // the trust gate on calibrated intrinsics
   // Where the camera's relative motions for Model C come from: "board" (its board poses) or
   // "visual" (monocular visual odometry on its images; `vo` then holds the figures).
   std::string odometry = "board";
@@ -94,6 +152,11 @@ struct PairReport {
   int camera_b = 1;  // cam(n)
   std::vector<ModelReport> models;  // A, B, C in that order
   char recommended = 0;             // 'A', 'B', 'C', or 0 when no model is usable
+  // Set when each camera sees its own print of one board (same tag ids): camera b's copy
+  // was treated as a separate board and Model B solved; says how that was decided.
+  std::string board_copies;
+  // True when the pair was not estimated because a camera's intrinsics are unobservable.
+  bool intrinsics_untrusted = false;
   std::string recommendation;       // one or two sentences: why
   // Where Table I and the estimator's sigma part by more than 2x, and why.
   std::vector<std::string> notes;
@@ -119,6 +182,9 @@ struct CalibrationReport {
 
   // True when every pair has a recommended model.
   bool AllPairsCalibrated() const;
+  // Why no calibration may be written (exit status 3), one sentence each: cameras whose
+  // intrinsics are unobservable, pairs without a usable model. Empty when all is well.
+  std::vector<std::string> Refusals() const;
 };
 
 }  // namespace rigcal

@@ -3,6 +3,9 @@
 // (deg), their sigmas, |xi| with the estimator's and Table I's sigma, chi2
 // per dof, the number of measurements and the status; then the
 // recommendation and any notes. Degrees and millimetres: this is for people.
+// A status that is not ok comes with its reason; with `color` (a terminal),
+// failed gates are red and weak ones yellow (ANSI escapes). When no
+// calibration may be written, the summary ends with why (Refusals).
 #pragma once
 
 #include <string>
@@ -11,6 +14,6 @@
 
 namespace rigcal {
 
-std::string ConsoleSummary(const CalibrationReport& report);
+std::string ConsoleSummary(const CalibrationReport& report, bool color = false);
 
 }  // namespace rigcal
