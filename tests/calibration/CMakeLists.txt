@@ -24,3 +24,18 @@ rigcal_add_test(calibration visual_odometry_calibrate_test
 add_dependencies(calibration_visual_odometry_calibrate_test rigcal)
 set_tests_properties(calibration/visual_odometry_calibrate_test PROPERTIES
   FIXTURES_REQUIRED "rendered_nonoverlap_board_and_scene")
+
+# Trust gates (issue 15): renders of the ways a calibration goes wrong
+# (scenes/trust_*.yaml), made at test time into the build tree.
+foreach(scene trust_translation_only trust_board_copies trust_moved_board trust_smooth_stereo)
+  add_test(NAME render/${scene}
+    COMMAND ${RIGCAL_RENDER_COMMAND} render ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.yaml
+            --out ${RIGCAL_RENDERED_DIR}/${scene} --force)
+  set_tests_properties(render/${scene} PROPERTIES FIXTURES_SETUP rendered_${scene})
+endforeach()
+rigcal_add_test(calibration trust_gates_test
+  SRCS trust_gates_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_io nlohmann_json::nlohmann_json)
+target_include_directories(calibration_trust_gates_test PRIVATE ${PROJECT_SOURCE_DIR}/src/calibration)
+set_tests_properties(calibration/trust_gates_test PROPERTIES
+  FIXTURES_REQUIRED "rendered_stereo_aprilgrid;rendered_trust_translation_only;rendered_trust_board_copies;rendered_trust_moved_board;rendered_trust_smooth_stereo")

@@ -98,15 +98,31 @@ TEST(Calibrate, PureTranslationIsExit3WithDiagnosisOnly) {
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_FALSE(fs::exists(fs::path(out) / "stereo_cam0_cam1.yaml"));
   EXPECT_TRUE(fs::exists(fs::path(out) / "notes.txt"));
-  EXPECT_NE(r.err.find("removed the earlier run's camchain.yaml, report.html"), std::string::npos)
+  EXPECT_NE(r.err.find("removed the earlier run's camchain.yaml, stereo_cam0_cam1.yaml"),
+            std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("no rotation"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("Rotate the rig"), std::string::npos) << r.err;
+  // Without rotation each camera sees its board under one orientation: the intrinsics are
+  // the first thing the data cannot determine.
+  EXPECT_NE(r.err.find("intrinsics are unobservable"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Tilt the board"), std::string::npos) << r.err;
   const Json j = ReadJson(out + "/results.json");
   EXPECT_TRUE(j["pairs"][0]["recommended"].is_null());
+  EXPECT_FALSE(j["calibration_written"].get<bool>());
+  EXPECT_EQ(j["cameras"][0]["intrinsics_status"], "unobservable");
   EXPECT_EQ(j["pairs"][0]["models"]["C"]["status"], "unobservable");
   EXPECT_FALSE(fs::exists(fs::path(out) / "camchain.yaml"));
-  EXPECT_FALSE(fs::exists(fs::path(out) / "report.html"));
+  // report.html is the diagnosis page, with its banner, not the earlier run's.
+  const std::string html = ReadFileToString(out + "/report.html");
+  EXPECT_NE(html.find("No calibration was written"), std::string::npos);
+
+  // With the true intrinsics the motion is what is missing: no rotation for B and C.
+  const std::string out2 = testing::MakeTempDir("calibrate_degenerate_given");
+  const Outcome r2 =
+      Calibrate({TestImages("degenerate_translation"), "--intrinsics",
+                 TestImages("degenerate_translation") + "/groundtruth/camchain.yaml", "--out", out2});
+  EXPECT_EQ(r2.status, 3) << r2.err;
+  EXPECT_NE(r2.err.find("no rotation"), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find("Rotate the rig"), std::string::npos) << r2.err;
 }
 
 TEST(Calibrate, SameInputGivesByteIdenticalResults) {
