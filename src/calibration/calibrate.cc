@@ -147,6 +147,21 @@ void AdoptAdjustedIntrinsics(CalibrationReport* report) {
   }
 }
 
+// A camera of `model` sized as the images, focal length the image width, principal point
+// at the centre, no distortion: what the report shows for a camera whose calibration failed
+// before it had an initial estimate.
+Camera PlaceholderCamera(CameraModelId model, const CameraObservations& obs) {
+  Camera c;
+  c.model_id = model;
+  c.width = std::max(obs.width, 1);
+  c.height = std::max(obs.height, 1);
+  c.params.assign(CameraModelNumParams(model), 0.0);
+  c.params[0] = c.params[1] = c.width;
+  c.params[2] = 0.5 * c.width;
+  c.params[3] = 0.5 * c.height;
+  return c;
+}
+
 // Empty when both cameras' intrinsics can be trusted; else why not (the pair is then not
 // estimated: extrinsics computed through undetermined intrinsics mean nothing).
 std::string UntrustedIntrinsics(const CalibrationReport& report, int a, int b) {
@@ -299,6 +314,10 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
         report.warnings.push_back(obs.camera_name + ": intrinsics calibration failed: " +
                                   r.message);
         cam.camera = r.initial_camera;
+        if (cam.camera.width <= 0 ||
+            static_cast<int>(cam.camera.params.size()) != CameraModelNumParams(model)) {
+          cam.camera = PlaceholderCamera(model, obs);  // for the report only
+        }
         cam.intrinsics.status = IntrinsicsStatus::kFailed;
         cam.intrinsics.reasons.push_back(r.message);
         report.cameras.push_back(cam);

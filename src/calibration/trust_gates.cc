@@ -21,7 +21,7 @@ constexpr double kWeakRelSigmaC = 0.02;
 constexpr double kOneOrientationDeg = 3.0;
 // Tilts spread over less than this about one axis leave some parameters weak.
 constexpr double kWeakTiltRangeDeg = 10.0;
-constexpr double kWeakCoverage = 0.25;
+constexpr double kWeakCoverage = 0.3;
 constexpr double kWeakRmsOverExpected = 10.0;
 constexpr int kCoverageCols = 8, kCoverageRows = 6;
 
@@ -205,6 +205,7 @@ IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixX
                             "is extrapolated elsewhere",
                             100.0 * a.coverage));
     want_coverage = true;
+    AddUnique(&a.weak_parameters, "distortion");
   }
   a.rms_over_expected = RmsOverExpected(observations, poses);
   if (a.rms_over_expected > kWeakRmsOverExpected) {

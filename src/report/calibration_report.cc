@@ -61,7 +61,8 @@ std::vector<std::string> CalibrationReport::Refusals() const {
       why.push_back(c.name + "'s intrinsics are unobservable: " + r +
                     (c.intrinsics.advice.empty() ? "" : ". " + c.intrinsics.advice));
     } else if (c.intrinsics.status == IntrinsicsStatus::kFailed) {
-      why.push_back(c.name + "'s intrinsics calibration failed");
+      why.push_back(c.name + "'s intrinsics calibration failed" +
+                    (c.intrinsics.reasons.empty() ? "" : ": " + c.intrinsics.reasons.front()));
     }
   }
   for (const PairReport& p : pairs) {

@@ -9,7 +9,10 @@ namespace rigcal::internal {
 ModelFigures FiguresOf(const ModelReport& m) {
   ModelFigures f;
   if (m.status == ModelStatus::kNotApplicable) return f;
-  f.sigma_xi_pred_mm = 1e3 * m.prediction.sigma_xi_norm;
+  // Table I at an estimate the gates rejected (or never made) is no prediction.
+  if (m.status != ModelStatus::kInconsistent && m.prediction.sigma_xi_norm > 0.0) {
+    f.sigma_xi_pred_mm = 1e3 * m.prediction.sigma_xi_norm;
+  }
   if (m.status == ModelStatus::kInconsistent && m.consistency.dof > 0) {
     f.chi2_per_dof = m.consistency.chi2 / m.consistency.dof;  // the evidence against it
   }

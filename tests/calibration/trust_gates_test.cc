@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "calibrate_test_util.h"
+#include "rigcal/cli/command.h"
+#include "rigcal/cli/detect_command.h"
+#include "rigcal/detection/observation_io.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/util/atomic_file.h"
 #include "trust_gates.h"
@@ -219,6 +222,57 @@ TEST(TrustGates, WrongGivenIntrinsicsAreNamed) {
   const std::string first = pair["models"]["A"]["diagnosis"][0].get<std::string>();
   EXPECT_TRUE(Contains(first, "wrong intrinsics")) << first;
   EXPECT_TRUE(Contains(first, "cam1")) << first;
+}
+
+// The board kept in the left third of the image: the intrinsics are usable but weak
+// (distortion is extrapolated over the rest), and the run goes on.
+TEST(TrustGates, LowCoverageIntrinsicsAreWeak) {
+  const std::string obs = OutDir("low_coverage_obs");
+  std::vector<std::string> args = {"detect", Rendered("stereo_aprilgrid"), "--out", obs};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  ASSERT_EQ(cli::RunGuarded("detect", cli::RunDetect, static_cast<int>(argv.size()), argv.data()),
+            0);
+  ::testing::internal::GetCapturedStderr();
+  ::testing::internal::GetCapturedStdout();
+  CameraObservations cam0 = ReadObservationsCsv(obs + "/cam0.csv");
+  for (FrameObservations& f : cam0.frames) {
+    for (BoardObservation& b : f.result.boards) {
+      std::vector<CornerObservation> kept;
+      for (const CornerObservation& c : b.corners) {
+        if (c.pixel.x() < 0.3 * cam0.width) kept.push_back(c);
+      }
+      b.corners = kept;
+    }
+  }
+  WriteObservationsCsv(obs + "/cam0.csv", cam0);
+  const std::string out = OutDir("low_coverage");
+  const Outcome r = Calibrate({"--observations", obs, "--target",
+                               Rendered("stereo_aprilgrid") + "/target.yaml", "--out", out});
+  const Json j = ReadJson(out + "/results.json");
+  const Json& cam = j["cameras"][0];
+  EXPECT_EQ(cam["intrinsics_status"], "weak") << cam["intrinsics_assessment"].dump();
+  EXPECT_LT(cam["intrinsics_assessment"]["coverage"].get<double>(), 0.3);
+  EXPECT_TRUE(Contains(cam["intrinsics_assessment"]["advice"].get<std::string>(),
+                       "over the image corners"));
+  const auto weak = cam["intrinsics_assessment"]["weak_parameters"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(weak.begin(), weak.end(), "distortion"), weak.end());
+  EXPECT_EQ(j["cameras"][1]["intrinsics_status"], "ok");
+  EXPECT_EQ(r.status, 0) << r.err;  // weak is a warning, not a refusal
+  EXPECT_TRUE(Contains(r.out, "calibrated, weak")) << r.out;
+
+  // cam0 with two frames only: its calibration fails, which is a refusal (exit 3 with the
+  // diagnosis pages), not an internal error.
+  cam0.frames.resize(2);
+  WriteObservationsCsv(obs + "/cam0.csv", cam0);
+  const std::string out2 = OutDir("two_frames");
+  const Outcome r2 = Calibrate({"--observations", obs, "--target",
+                                Rendered("stereo_aprilgrid") + "/target.yaml", "--out", out2});
+  ExpectRefused(out2, r2);
+  EXPECT_EQ(ReadJson(out2 + "/results.json")["cameras"][0]["intrinsics_status"], "failed");
+  EXPECT_TRUE(Contains(r2.err, "cam0's intrinsics calibration failed: ")) << r2.err;
 }
 
 // Well-posed data: every gate passes, with room to spare.

@@ -39,3 +39,12 @@ target_compile_definitions(bench_rig PRIVATE RIGCAL_SHARED_DATA_DIR="${RIGCAL_SH
                            RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}")
 rigcal_set_warnings(bench_rig)
 set_target_properties(bench_rig PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench_gates: the trust gates' false-alarm rate over N seeded renders of a well-posed
+# stereo scene, detected and calibrated as `rigcal calibrate` does.
+add_executable(bench_gates bench_gates.cc)
+target_link_libraries(bench_gates PRIVATE rigcal_calibration rigcal_render rigcal_detection rigcal_io)
+target_compile_definitions(bench_gates PRIVATE RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}"
+                           RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+rigcal_set_warnings(bench_gates)
+set_target_properties(bench_gates PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
