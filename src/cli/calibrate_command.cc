@@ -126,6 +126,78 @@ std::string RefusalMessage(const CalibrationReport& report) {
   return msg + " see results.json and report.html";
 }
 
+// Observation CSVs read with --observations, made usable or refused with one line:
+//   - a file without `# image_size:` takes the size from --intrinsics, or is exit 2;
+//   - rows whose board coordinates disagree with the target (by more than 1 mm) are
+//     dropped with a warning naming the file; when most rows of a camera disagree, the
+//     observations were made with another target: exit 2.
+void CheckObservations(const std::string& dir, const CalibrateOptions& options,
+                       CalibrationInput* input) {
+  for (size_t i = 0; i < input->cameras.size(); ++i) {
+    CameraObservations& cam = input->cameras[i];
+    const std::string file = (fs::path(dir) / ("cam" + std::to_string(i) + ".csv")).string();
+    if (cam.width <= 0 || cam.height <= 0) {
+      if (options.intrinsics && i < options.intrinsics->cameras.size()) {
+        cam.width = options.intrinsics->cameras[i].intrinsics.width;
+        cam.height = options.intrinsics->cameras[i].intrinsics.height;
+      } else {
+        throw InputError(file, "image_size",
+                         "is missing; add the line '# image_size: WIDTH HEIGHT' (pixels) "
+                         "before the header, or pass --intrinsics with the cameras' resolution");
+      }
+    }
+    long long total = 0, mismatched = 0;
+    std::string example;
+    for (FrameObservations& f : cam.frames) {
+      for (BoardObservation& b : f.result.boards) {
+        const Board* board = input->targets.FindBoardById(b.board_id);
+        std::vector<CornerObservation> kept;
+        for (const CornerObservation& c : b.corners) {
+          ++total;
+          const Eigen::Vector3d* expected = nullptr;
+          if (board != nullptr) {
+            const auto it = board->corners().find(c.corner_id);
+            if (it != board->corners().end()) expected = &it->second;
+          }
+          if (expected != nullptr && (*expected - c.point_in_board).norm() <= 1e-3) {
+            kept.push_back(c);
+            continue;
+          }
+          ++mismatched;
+          if (!example.empty()) continue;
+          char buf[256];
+          std::snprintf(buf, sizeof(buf), "frame %s, board %d, corner %d at (%.4g, %.4g, %.4g) m",
+                        f.frame_id.c_str(), b.board_id, c.corner_id, c.point_in_board.x(),
+                        c.point_in_board.y(), c.point_in_board.z());
+          example = buf;
+          if (board == nullptr) {
+            example += ": the target has no board " + std::to_string(b.board_id);
+          } else if (expected == nullptr) {
+            example += ": the board has no such corner";
+          } else {
+            std::snprintf(buf, sizeof(buf), ", the target's (%.4g, %.4g, %.4g) m", expected->x(),
+                          expected->y(), expected->z());
+            example += buf;
+          }
+        }
+        b.corners = std::move(kept);
+      }
+    }
+    if (total > 0 && 2 * mismatched > total) {
+      throw InputError(file, "x,y,z",
+                       std::to_string(mismatched) + " of " + std::to_string(total) +
+                           " rows disagree with the target's board geometry (e.g. " + example +
+                           "); pass the target.yaml the observations were made with");
+    }
+    if (mismatched > 0) {
+      input->warnings.push_back(file + ": dropped " + std::to_string(mismatched) + " of " +
+                                std::to_string(total) +
+                                " rows whose board coordinates disagree with the target by "
+                                "more than 1 mm (first: " + example + ")");
+    }
+  }
+}
+
 // A camera whose every image was skipped cannot be calibrated: say so with
 // the first image's reason (the skip warnings are not printed on exit 2).
 void ThrowIfACameraHasNoReadableImage(const Dataset& dataset, const DatasetDetection& detection) {
@@ -154,6 +226,7 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   const Clock::time_point t_detect = Clock::now();
   if (!observations_dir.empty()) {
     input->cameras = ReadObservationsFolder(observations_dir);
+    CheckObservations(observations_dir, options, input);
   } else {
     DatasetDetectionOptions detect_options;
     detect_options.num_threads = threads;

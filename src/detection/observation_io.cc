@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <unordered_map>
+#include <unordered_set>
 #include <set>
 #include <sstream>
 
@@ -72,9 +74,15 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
   std::string line;
   int line_no = 0;
   bool header_seen = false, with_sigma = true;
-  // frame -> board -> observation; frames kept in order of appearance.
+  // frame -> board -> observation (and the corner ids seen, for the duplicate check in
+  // constant time per row); frames kept in order of appearance.
+  struct BoardRows {
+    BoardObservation observation;
+    std::unordered_set<int> corner_ids;
+  };
   std::vector<std::string> frame_order;
-  std::map<std::string, std::map<int, BoardObservation>> data;
+  std::unordered_map<std::string, std::map<int, BoardRows>> data;
+  long long rows = 0;
   auto fail = [&](const std::string& what) {
     throw InputError(source_name, "line " + std::to_string(line_no), what);
   };
@@ -106,6 +114,10 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
       }
       header_seen = true;
       continue;
+    }
+    if (++rows > kMaxObservationRows) {
+      fail("more than " + std::to_string(kMaxObservationRows) +
+           " observation rows in one file; split the recording or subsample its frames");
     }
     const auto cells = Split(t);
     const size_t expected = with_sigma ? 9 : 8;
@@ -139,16 +151,22 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
     c.point_in_board = Eigen::Vector3d(number(5, "x"), number(6, "y"), number(7, "z"));
     c.sigma_px = with_sigma ? number(8, "sigma_px") : kDefaultCornerSigmaPx;
     if (!(c.sigma_px > 0)) fail("sigma_px must be > 0, got '" + cells[8] + "'");
-    if (!data.count(cells[0])) frame_order.push_back(cells[0]);
-    BoardObservation& b = data[cells[0]][board];
-    b.board_id = board;
-    for (const auto& other : b.corners) {
-      if (other.corner_id == c.corner_id) {
-        fail("corner " + std::to_string(c.corner_id) + " of board " + std::to_string(board) +
-             " repeated in frame " + cells[0]);
-      }
+    if (cam.width > 0 && cam.height > 0 &&
+        !(c.pixel.x() >= -0.5 && c.pixel.x() <= cam.width - 0.5 && c.pixel.y() >= -0.5 &&
+          c.pixel.y() <= cam.height - 0.5)) {
+      fail("pixel (" + cells[3] + ", " + cells[4] + ") lies outside the " +
+           std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+           " image; remove the row or fix the detector's output");
     }
-    b.corners.push_back(c);
+    auto [frame_it, new_frame] = data.try_emplace(cells[0]);
+    if (new_frame) frame_order.push_back(cells[0]);
+    BoardRows& b = frame_it->second[board];
+    b.observation.board_id = board;
+    if (!b.corner_ids.insert(c.corner_id).second) {
+      fail("corner " + std::to_string(c.corner_id) + " of board " + std::to_string(board) +
+           " repeated in frame " + cells[0]);
+    }
+    b.observation.corners.push_back(c);
   }
   if (!header_seen) {
     throw InputError(source_name, "", std::string("no header line '") + kHeader + "' found");
@@ -156,10 +174,11 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
   for (const auto& id : frame_order) {
     FrameObservations f;
     f.frame_id = id;
-    for (auto& [board_id, b] : data[id]) {
+    for (auto& [board_id, rows_of_board] : data[id]) {
+      BoardObservation& b = rows_of_board.observation;
       std::sort(b.corners.begin(), b.corners.end(),
                 [](const CornerObservation& x, const CornerObservation& y) { return x.corner_id < y.corner_id; });
-      f.result.boards.push_back(b);
+      f.result.boards.push_back(std::move(b));
     }
     f.result.status = DetectionStatus::kOk;
     cam.frames.push_back(std::move(f));

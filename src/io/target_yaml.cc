@@ -19,6 +19,8 @@ using io_internal::MapEntry;
 
 // Largest tag size or square spacing taken for metres (see CheckPlausibleLength).
 constexpr double kMaxPlausibleLengthM = 2.0;
+constexpr double kMinPlausibleLengthM = 1e-3;
+constexpr double kMaxPlausibleSpacingRatio = 10.0;
 
 // A key with its optional second spelling (yac's snake_case).
 struct KeySpec {
@@ -112,6 +114,13 @@ class TargetEntry {
   // almost surely millimetres or centimetres by mistake (tagSize: 88): an
   // error that says so, rather than a calibration off by a factor of 1000.
   void CheckPlausibleLength(const std::string& name, double metres) const {
+    if (metres > 0.0 && metres < kMinPlausibleLengthM) {
+      std::ostringstream problem;
+      problem << "is " << metres << " m" << LineOfKey(name)
+              << ", implausibly small for a printed board (at least " << kMinPlausibleLengthM
+              << " m accepted); lengths in target.yaml are metres: for 88 mm write 0.088";
+      throw InputError(source_, FieldOf(name), problem.str());
+    }
     if (metres <= kMaxPlausibleLengthM) return;
     std::ostringstream problem;
     problem << "is " << metres << " m" << LineOfKey(name)
@@ -119,6 +128,17 @@ class TargetEntry {
             << " m accepted); lengths in target.yaml are metres: for " << metres
             << " mm write " << FormatDouble(metres / 1000.0) << ", for " << metres << " cm write "
             << FormatDouble(metres / 100.0);
+    throw InputError(source_, FieldOf(name), problem.str());
+  }
+  // tagSpacing is a ratio of tagSize (Kalibr's prints: 0.3); above kMaxPlausibleSpacingRatio
+  // it is almost surely a length in the wrong unit.
+  void CheckPlausibleRatio(const std::string& name, double ratio) const {
+    if (!(ratio > kMaxPlausibleSpacingRatio)) return;
+    std::ostringstream problem;
+    problem << "is " << ratio << LineOfKey(name) << ", implausibly large (at most "
+            << kMaxPlausibleSpacingRatio
+            << " accepted); tagSpacing is the gap between tags as a ratio of tagSize, not a "
+               "length: for a 26.4 mm gap between 88 mm tags write 0.3";
     throw InputError(source_, FieldOf(name), problem.str());
   }
   // Re-throws a parameter Check() failure (field = Kalibr name) with the file,
@@ -182,6 +202,7 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
     }
     const int id = target.Has("id") ? target.Int("id", kIdExpected) : 0;
     target.CheckPlausibleLength("tagSize", params.tag_size);
+    target.CheckPlausibleRatio("tagSpacing", params.tag_spacing);
     try {
       return MakeAprilGrid(params, id);
     } catch (const InputError& e) {

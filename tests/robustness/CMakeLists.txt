@@ -16,3 +16,6 @@ rigcal_add_test(robustness outlier_test SRCS outlier_test.cc
 target_compile_definitions(robustness_outlier_test PRIVATE RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}")
 set_tests_properties(robustness/outlier_test PROPERTIES
   FIXTURES_REQUIRED "rendered_stereo_aprilgrid;rendered_stereo_checkerboard")
+# Round two (issue 18): the defects of the second robustness review, one test each.
+rigcal_add_test(robustness round_two_test SRCS round_two_test.cc
+  DEPS rigcal_robustness_testing rigcal_cli rigcal_detection rigcal_io ${OpenCV_LIBS})

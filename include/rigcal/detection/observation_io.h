@@ -28,6 +28,9 @@ namespace rigcal {
 
 // sigma_px assumed for rows without the column.
 constexpr double kDefaultCornerSigmaPx = 0.1;
+// Rows accepted in one observation CSV (about 1.5 GB of text): a larger file is an
+// InputError, not an unbounded allocation. Parsing is linear in the rows.
+constexpr long long kMaxObservationRows = 20000000;
 
 // CSV text of `camera` (format above). Frames without boards write no rows.
 std::string ObservationsToCsv(const CameraObservations& camera);

@@ -1,0 +1,215 @@
+// Robustness, round two (issue 18): each case reproduces a defect found by trying rigcal as
+// a new user and as an attacker would, on copies of test_images/stereo_aprilgrid, and
+// checks the documented outcome: exit 3 with the diagnosis pages where the data cannot
+// be calibrated (never exit 1), exit 2 with one line naming the file, the field and the fix
+// for bad input.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "rigcal/cli/detect_command.h"
+#include "rigcal/detection/observation_io.h"
+#include "rigcal/util/atomic_file.h"
+#include "rigcal/util/error.h"
+#include "robustness_util.h"
+#include "testing/test_util.h"
+
+namespace rigcal {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using testing::CopyDataset;
+using testing::Outcome;
+using testing::ReadJson;
+using testing::RunCalibrate;
+
+constexpr const char* kSet = "stereo_aprilgrid";
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// Exit 3, results.json and report.html written, no calibration file (an earlier run's
+// camchain.yaml removed), and no "internal error".
+void ExpectRefused(const Outcome& r, const std::string& out) {
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_FALSE(Contains(r.err, "internal error")) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/results.json"));
+  EXPECT_TRUE(fs::exists(out + "/report.html"));
+  EXPECT_FALSE(fs::exists(out + "/camchain.yaml"));
+  EXPECT_FALSE(fs::exists(out + "/stereo_cam0_cam1.yaml"));
+}
+
+// Exit 2 with one error line naming `file` (a part of it) and containing `fix`.
+void ExpectBadInput(const Outcome& r, const std::string& file, const std::string& fix) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  const std::string line = r.ErrorLine();
+  EXPECT_TRUE(Contains(line, file)) << r.err;
+  EXPECT_TRUE(Contains(line, fix)) << r.err;
+}
+
+// An earlier successful run's files in `out`, which a refused run must not leave behind.
+void FakeEarlierRun(const std::string& out) {
+  for (const char* f : {"camchain.yaml", "stereo_cam0_cam1.yaml"}) {
+    testing::WriteTextFile(out + "/" + f, "earlier run\n");
+  }
+}
+
+// The shipped set's detections as observation CSVs in `dir`.
+std::string Observations(const std::string& name) {
+  const std::string dir = testing::MakeTempDir(name) + "/obs";
+  const Outcome r = testing::RunCommand("detect", cli::RunDetect,
+                                        {testing::TestImages(kSet), "--out", dir});
+  EXPECT_EQ(r.status, 0) << r.err;
+  return dir;
+}
+
+std::string WithTarget(const std::string& data, const std::string& key, const std::string& value) {
+  std::string text = ReadFileToString(data + "/target.yaml");
+  const size_t at = text.find(key + ":");
+  const size_t end = text.find('\n', at);
+  text.replace(at, end - at, key + ": " + value);
+  testing::WriteTextFile(data + "/target.yaml", text);
+  return data + "/target.yaml";
+}
+
+// Defect 1: a camera whose intrinsics cannot be calibrated was an internal error on the
+// exit-3 path. Its frames but two replaced by flat grey images.
+TEST(RoundTwo, CameraWithTwoBoardFramesIsExit3) {
+  const std::string data = CopyDataset(kSet, "r2_two_frames");
+  std::vector<fs::path> images;
+  for (const auto& e : fs::directory_iterator(data + "/cam1")) images.push_back(e.path());
+  std::sort(images.begin(), images.end());
+  for (size_t i = 2; i < images.size(); ++i) {
+    cv::Mat grey = cv::imread(images[i].string(), cv::IMREAD_GRAYSCALE);
+    grey.setTo(128);
+    ASSERT_TRUE(cv::imwrite(images[i].string(), grey));
+  }
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  FakeEarlierRun(out);
+  const Outcome r = RunCalibrate({data, "--out", out});
+  ExpectRefused(r, out);
+  EXPECT_TRUE(Contains(r.err, "cam1's intrinsics calibration failed")) << r.err;
+  EXPECT_EQ(ReadJson(out + "/results.json")["cameras"][1]["intrinsics_status"], "failed");
+}
+
+// Defect 1: a tagSpacing ten times the tag size detects tags but no board geometry fits.
+TEST(RoundTwo, WrongTagSpacingIsExit3) {
+  const std::string data = CopyDataset(kSet, "r2_spacing_10");
+  WithTarget(data, "tagSpacing", "10");
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  FakeEarlierRun(out);
+  ExpectRefused(RunCalibrate({data, "--out", out}), out);
+}
+
+// Defects 1 and 10: implausible target numbers are bad input, named with the fix.
+TEST(RoundTwo, ImplausibleTargetNumbersAreExit2) {
+  const std::string data = CopyDataset(kSet, "r2_target_numbers");
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  const std::string target = WithTarget(data, "tagSpacing", "1e300");
+  ExpectBadInput(RunCalibrate({data, "--out", out}), "tagSpacing", "ratio of tagSize");
+  WithTarget(data, "tagSpacing", "0.3");
+  for (const char* size : {"1e-20", "1e-9"}) {
+    WithTarget(data, "tagSize", size);
+    ExpectBadInput(RunCalibrate({data, "--out", out}), "tagSize", "for 88 mm write 0.088");
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Defect 1: one observation row with u = 1e300.
+TEST(RoundTwo, ObservationOutsideTheImageIsNamed) {
+  const std::string obs = Observations("r2_u_1e300");
+  CameraObservations cam1 = ReadObservationsCsv(obs + "/cam1.csv");
+  cam1.frames[2].result.boards[0].corners[5].pixel.x() = 1e300;
+  WriteObservationsCsv(obs + "/cam1.csv", cam1);
+  const Outcome r = RunCalibrate({"--observations", obs, "--target",
+                                  testing::TestImages(kSet) + "/target.yaml", "--out",
+                                  obs + "/../out"});
+  ExpectBadInput(r, "cam1.csv", "lies outside the 752x480 image");
+}
+
+// Defect 1: every board coordinate 0 (a detector that does not know the board).
+TEST(RoundTwo, ObservationsOfAnotherBoardAreExit2) {
+  const std::string obs = Observations("r2_coords_zero");
+  CameraObservations cam0 = ReadObservationsCsv(obs + "/cam0.csv");
+  for (FrameObservations& f : cam0.frames) {
+    for (BoardObservation& b : f.result.boards) {
+      for (CornerObservation& c : b.corners) c.point_in_board.setZero();
+    }
+  }
+  WriteObservationsCsv(obs + "/cam0.csv", cam0);
+  const Outcome r = RunCalibrate({"--observations", obs, "--target",
+                                  testing::TestImages(kSet) + "/target.yaml", "--out",
+                                  obs + "/../out"});
+  ExpectBadInput(r, "cam0.csv", "rows disagree with the target's board geometry");
+}
+
+// Defect 10: one row whose board coordinate is 123 m is dropped and named, not allowed to
+// spoil the camera.
+TEST(RoundTwo, OneWrongBoardCoordinateIsDroppedAndNamed) {
+  const std::string obs = Observations("r2_x_123");
+  CameraObservations cam0 = ReadObservationsCsv(obs + "/cam0.csv");
+  cam0.frames[1].result.boards[0].corners[3].point_in_board.x() = 123.0;
+  WriteObservationsCsv(obs + "/cam0.csv", cam0);
+  const std::string out = obs + "/../out";
+  const Outcome r = RunCalibrate({"--observations", obs, "--target",
+                                  testing::TestImages(kSet) + "/target.yaml", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = ReadJson(out + "/results.json");
+  bool named = false;
+  for (const Json& w : j["warnings"]) {
+    named |= Contains(w.get<std::string>(), "cam0.csv: dropped 1 of") &&
+             Contains(w.get<std::string>(), "at (123,");
+  }
+  EXPECT_TRUE(named) << j["warnings"].dump(1);
+  EXPECT_EQ(j["cameras"][0]["intrinsics_status"], "ok");
+}
+
+// Defect 2: an observation CSV without `# image_size:`.
+TEST(RoundTwo, ObservationsWithoutImageSize) {
+  const std::string obs = Observations("r2_no_size");
+  std::string text = ReadFileToString(obs + "/cam0.csv");
+  const size_t at = text.find("# image_size:");
+  text.erase(at, text.find('\n', at) + 1 - at);
+  testing::WriteTextFile(obs + "/cam0.csv", text);
+  const std::string target = testing::TestImages(kSet) + "/target.yaml";
+  const Outcome r =
+      RunCalibrate({"--observations", obs, "--target", target, "--out", obs + "/../out"});
+  ExpectBadInput(r, "cam0.csv", "add the line '# image_size: WIDTH HEIGHT'");
+  // With --intrinsics the size comes from the camchain.
+  const Outcome ok = RunCalibrate({"--observations", obs, "--target", target, "--intrinsics",
+                                   testing::TestImages(kSet) + "/groundtruth/camchain.yaml",
+                                   "--out", obs + "/../out2"});
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
+// Defect 3: parsing was quadratic in the rows of one frame (1e6 rows did not finish in
+// 280 s). 300,000 rows of one board in one frame parse in well under a second when linear.
+TEST(RoundTwo, ObservationCsvParsingIsLinearInTheRowsOfAFrame) {
+  std::string csv = "# image_size: 752 480\nframe,board,corner_id,u,v,x,y,z,sigma_px\n";
+  const int n = 300000;
+  csv.reserve(static_cast<size_t>(n) * 40);
+  for (int i = 0; i < n; ++i) {
+    csv += "1,0," + std::to_string(i) + ",10.5,20.25,0.1,0.2,0,0.05\n";
+  }
+  const CameraObservations cam = ParseObservationsCsv(csv, "big.csv", "cam0");
+  ASSERT_EQ(cam.frames.size(), 1u);
+  EXPECT_EQ(cam.frames[0].result.boards[0].corners.size(), static_cast<size_t>(n));
+  // A repeated corner is still found, and named by its line.
+  csv += "1,0,17,10.5,20.25,0.1,0.2,0,0.05\n";
+  try {
+    ParseObservationsCsv(csv, "big.csv", "cam0");
+    ADD_FAILURE() << "the repeated corner was not found";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(Contains(e.what(), "line " + std::to_string(n + 3))) << e.what();
+    EXPECT_TRUE(Contains(e.what(), "corner 17 of board 0 repeated")) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rigcal
