@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/cli/command.h"
+#include "rigcal/detection/board_detector.h"
 #include "rigcal/detection/dataset_detection.h"
 #include "rigcal/detection/observation_io.h"
 #include "rigcal/io/dataset.h"
@@ -63,12 +65,44 @@ std::vector<fs::path> PrepareOutputFolder(const std::string& out_dir) {
   const std::string probe = (fs::path(out_dir) / ".rigcal_write_test").string();
   try {
     WriteFileAtomically(probe, "");
-  } catch (const InputError&) {
+  } catch (const InputError& e) {
     RemoveCreatedFolders(created);
-    throw;
+    // Name the folder the user gave, not the probe file.
+    throw InputError(out_dir, "--out",
+                     "cannot write into the output folder (" + e.problem() +
+                         "); choose a writable location");
   }
   fs::remove(probe, ec);
   return created;
+}
+
+// OUTDIR must not be the dataset folder or lie in a camera folder: the next run would
+// find rigcal's outputs among the images.
+void ThrowIfOutputInsideDataset(const Dataset& dataset, const std::string& out_dir) {
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(fs::absolute(out_dir), ec);
+  if (ec) return;
+  const auto inside = [&](const std::string& folder) {
+    std::error_code e;
+    const fs::path f = fs::weakly_canonical(fs::absolute(folder), e);
+    if (e) return false;
+    const auto [fi, oi] = std::mismatch(f.begin(), f.end(), out.begin(), out.end());
+    return fi == f.end();  // out is f or below it
+  };
+  std::error_code e;
+  if (out == fs::weakly_canonical(fs::absolute(dataset.root), e)) {
+    throw InputError(out_dir, "--out",
+                     "is the dataset folder itself; write the results beside it, e.g. --out " +
+                         (fs::path(dataset.root).parent_path() / "calibration").string());
+  }
+  for (const DatasetCamera& c : dataset.cameras) {
+    if (inside(c.folder)) {
+      throw InputError(out_dir, "--out",
+                       "lies in the camera folder " + c.folder +
+                           ", where the next run would take rigcal's outputs for images; "
+                           "choose a folder outside the dataset's camera folders");
+    }
+  }
 }
 
 // On exit status 3 only results.json describes OUTDIR: removes the
@@ -117,6 +151,12 @@ CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::st
     options.intrinsics_file = intrinsics_path;
   }
   return options;
+}
+
+// The report's warnings (skipped images, dropped rows, frames missing in some cameras) on
+// stderr, as `rigcal detect` prints its own.
+void PrintWarnings(const CalibrationReport& report) {
+  for (const std::string& w : report.warnings) std::cerr << "rigcal calibrate: warning: " << w << "\n";
 }
 
 // The diagnosis line of exit status 3.
@@ -230,10 +270,21 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   } else {
     DatasetDetectionOptions detect_options;
     detect_options.num_threads = threads;
+    detect_options.detector.max_image_pixels = options.visual_odometry_options.max_image_pixels;
     DatasetDetection detection = DetectDataset(*dataset, input->targets, detect_options);
     ThrowIfACameraHasNoReadableImage(*dataset, detection);
     input->cameras = std::move(detection.cameras);
     input->warnings = std::move(detection.warnings);
+    // Image files the dataset left out (broken links, duplicates, hidden files): named, never
+    // dropped silently. Folders without images are not worth a warning.
+    for (const SkippedFile& f : dataset->skipped) {
+      static const std::set<std::string> kImageExtensions = {".png", ".jpg",  ".jpeg", ".pgm",
+                                                             ".ppm", ".bmp",  ".tif",  ".tiff"};
+      std::string ext = fs::path(f.path).extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+      if (kImageExtensions.count(ext)) input->warnings.push_back("left out " + f.path + ": " + f.reason);
+    }
     // The images, for cameras whose motions come from visual odometry.
     input->images.resize(dataset->cameras.size());
     for (const DatasetFrame& f : dataset->frames) {
@@ -266,7 +317,8 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
     report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
     WriteFilesAtomically({{(out / "report.html").string(), HtmlReportString(report)},
                           {(out / "results.json").string(), ResultsJsonString(report)}});
-    std::cout << ConsoleSummary(report, color);
+    std::cout << ConsoleSummary(report, color, /*include_warnings=*/false);
+    PrintWarnings(report);
     if (!stale.empty()) {
       std::string names;
       for (const std::string& f : stale) names += (names.empty() ? "" : ", ") + f;
@@ -296,7 +348,8 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   files.emplace_back((out / "report.html").string(), HtmlReportString(report));
   files.emplace_back((out / "results.json").string(), ResultsJsonString(report));
   WriteFilesAtomically(files);
-  std::cout << ConsoleSummary(report, color);
+  std::cout << ConsoleSummary(report, color, /*include_warnings=*/false);
+  PrintWarnings(report);
   std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
               out_dir.c_str());
   std::printf("time: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s, report %.2f s\n",
@@ -317,6 +370,7 @@ int RunCalibrate(int argc, char** argv) {
   std::string dataset_dir, target_path, intrinsics_path, observations_dir, out_dir;
   std::string model = "auto", motion_pairs = "consecutive", odometry = "auto";
   std::string board_copies = "auto";
+  long long max_pixels = kDefaultMaxImagePixels;
   std::vector<std::string> models;
   int threads = 0;
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
@@ -338,6 +392,9 @@ int RunCalibrate(int argc, char** argv) {
                  "a board id that two cameras see in the same frames: auto (default: one board, "
                  "unless the data fit two prints with the same tag ids better), shared (always "
                  "one board), per-camera (each camera faces its own print)");
+  app.add_option("--max-image-pixels", max_pixels,
+                 "images with more pixels (width x height, read from the file header) are "
+                 "skipped without decoding (default 50000000)");
   app.add_option("--threads", threads, "detection threads (0: all cores)");
   app.add_option("--out", out_dir, "output folder (created if missing)")->required();
   ParseArgs(app, argc, argv);
@@ -357,6 +414,10 @@ int RunCalibrate(int argc, char** argv) {
   } else {
     throw InputError("", "--odometry", "is '" + odometry + "'; expected auto, board or visual");
   }
+  if (max_pixels <= 0) {
+    throw InputError("", "--max-image-pixels", "is " + std::to_string(max_pixels) + "; must be > 0");
+  }
+  options.visual_odometry_options.max_image_pixels = max_pixels;
   if (board_copies == "auto") {
     options.board_copies = BoardCopies::kAuto;
   } else if (board_copies == "shared") {
@@ -382,6 +443,7 @@ int RunCalibrate(int argc, char** argv) {
   }
   input.targets = ReadTargetYaml(target_path);
   input.target_file = target_path;
+  if (dataset) ThrowIfOutputInsideDataset(*dataset, out_dir);
   const std::vector<fs::path> created = PrepareOutputFolder(out_dir);
   try {
     return DetectCalibrateAndWrite(std::move(dataset), observations_dir, threads, options,

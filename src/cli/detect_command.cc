@@ -56,6 +56,7 @@ int RunDetect(int argc, char** argv) {
   bool draw = false, verbose = false;
   int threads = 0;
   int tag_border = 0;
+  long long max_pixels = kDefaultMaxImagePixels;
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)")
       ->required();
   app.add_option("--target", target_path, "target.yaml (default: DATASET/target.yaml)");
@@ -66,6 +67,9 @@ int RunDetect(int argc, char** argv) {
                  "AprilGrid tag border in bits: 0 = from target.yaml (tagBorderBits, default 2 = Kalibr), "
                  "1 = stock AprilTag, 2 = Kalibr");
   app.add_flag("--verbose", verbose, "print every per-image warning");
+  app.add_option("--max-image-pixels", max_pixels,
+                 "images with more pixels (width x height, read from the file header) are "
+                 "skipped without decoding (default 50000000)");
   ParseArgs(app, argc, argv);
   if (threads < 0) throw InputError("", "--threads", "is " + std::to_string(threads) + "; must be >= 0");
   if (tag_border < 0 || tag_border > 2) {
@@ -80,6 +84,10 @@ int RunDetect(int argc, char** argv) {
   const TargetSet targets = ReadTargetYaml(target_path);
   DetectorOptions options;
   options.aprilgrid.border_bits = tag_border;
+  options.max_image_pixels = max_pixels;
+  if (max_pixels <= 0) {
+    throw InputError("", "--max-image-pixels", "is " + std::to_string(max_pixels) + "; must be > 0");
+  }
   options.Check();
   {
     std::error_code ec;

@@ -47,6 +47,8 @@ bool IsDigit(char c) { return c >= '0' && c <= '9'; }
 struct Listing {
   std::vector<fs::path> files;    // regular files (symlinks followed), natural order
   std::vector<fs::path> folders;  // sub-folders, natural order
+  // Image-named entries that cannot be opened (dangling symlinks, symlink loops), with why.
+  std::vector<std::pair<fs::path, std::string>> broken;
 };
 
 Listing ListFolder(const fs::path& dir) {
@@ -62,7 +64,13 @@ Listing ListFolder(const fs::path& dir) {
     if (ec) fail(ec);
     std::error_code status_ec;
     const fs::file_status status = fs::status(it->path(), status_ec);
-    if (status_ec) continue;  // dangling symlink and the like
+    if (status_ec) {  // a dangling symlink, a symlink loop and the like
+      if (IsImage(it->path()) && !IsHidden(it->path())) {
+        listing.broken.emplace_back(it->path(), "cannot be opened (" + status_ec.message() +
+                                                    "); fix or remove the link");
+      }
+      continue;
+    }
     if (fs::is_directory(status)) listing.folders.push_back(it->path());
     if (fs::is_regular_file(status)) listing.files.push_back(it->path());
   }
@@ -124,6 +132,7 @@ class DatasetBuilder {
   // Adds every image of `folder` as camera `cam`, frame id = stem; other files
   // are skipped with a reason.
   void AddCameraFolder(size_t cam, const Listing& listing) {
+    for (const auto& [file, reason] : listing.broken) Skip(file, reason);
     for (const fs::path& file : listing.files) {
       if (IsHidden(file)) {
         if (IsImage(file)) Skip(file, "hidden file");

@@ -39,6 +39,7 @@ const char* VoStatusName(VoStatus status) {
 }
 
 void VisualOdometryOptions::Check() const {
+  Require(max_image_pixels > 0, "max_image_pixels", max_image_pixels, "> 0");
   Require(max_features > 0, "max_features", max_features, "> 0");
   Require(grid_cols >= 1, "grid_cols", grid_cols, ">= 1");
   Require(grid_rows >= 1, "grid_rows", grid_rows, ">= 1");
@@ -100,7 +101,7 @@ VisualOdometryResult RunMonocularOdometry(const Camera& camera,
     // is there (imread would decode its first part and fill the rest grey).
     cv::Mat image;
     std::string problem;
-    if (!ReadGrayImage(image_paths[i], &image, &problem)) {
+    if (!ReadGrayImage(image_paths[i], &image, &problem, options.max_image_pixels)) {
       result.skipped_images.push_back(image_paths[i] + ": not a readable image (" + problem + ")");
       continue;
     }

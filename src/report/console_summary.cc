@@ -39,7 +39,7 @@ std::string IntrinsicsColumn(const CameraReport& c) {
 
 }  // namespace
 
-std::string ConsoleSummary(const CalibrationReport& report, bool color) {
+std::string ConsoleSummary(const CalibrationReport& report, bool color, bool include_warnings) {
   std::string out;
   out += "cameras\n";
   out += Format("  %-8s %-15s %9s %9s %9s %9s %8s %7s %s\n", "name", "model", "fx", "fy", "cx",
@@ -112,7 +112,7 @@ std::string ConsoleSummary(const CalibrationReport& report, bool color) {
     out += "\n" + Paint("no calibration written:", color, true) + "\n";
     for (const std::string& r : refusals) out += "  " + r + "\n";
   }
-  if (!report.warnings.empty()) {
+  if (include_warnings && !report.warnings.empty()) {
     out += "\nwarnings\n";
     for (const std::string& w : report.warnings) out += "  " + w + "\n";
   }

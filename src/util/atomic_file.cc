@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
@@ -92,8 +93,22 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
 }
 
 std::string ReadFileToString(const std::string& path) {
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file for reading; check the path");
+  if (!in) {
+    const int error = errno;
+    if (error == EACCES || error == EPERM) {
+      throw InputError(path, "", "cannot open file for reading: permission denied; make it "
+                                 "readable (chmod a+r) or run as a user who may read it");
+    }
+    if (error == EISDIR || std::filesystem::is_directory(path)) {
+      throw InputError(path, "", "is a folder, not a file; give the file's path");
+    }
+    throw InputError(path, "", std::string("cannot open file for reading") +
+                                   (error != 0 ? " (" + std::string(std::strerror(error)) + ")"
+                                               : std::string()) +
+                                   "; check the path");
+  }
   std::ostringstream out;
   out << in.rdbuf();
   if (in.bad()) throw InputError(path, "", "read error");

@@ -73,7 +73,7 @@ Json ExpectCalibratedWithWarning(const Outcome& r, const std::string& out, const
   }
   EXPECT_TRUE(found) << "no warning naming " << file << " with '" << reason << "':\n"
                      << j["warnings"].dump(1);
-  EXPECT_NE(r.out.find(reason), std::string::npos) << "warning not in the console summary";
+  EXPECT_NE(r.err.find(reason), std::string::npos) << "warning not on stderr";
   return j;
 }
 
@@ -174,7 +174,7 @@ TEST(BadInput, FramesOnlyInSomeCamerasWorkAndAreReported) {
   ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump(1);
   EXPECT_EQ(j["warnings"][0],
             "2 frame(s) are missing in some cameras: 1403709385000000000 1403709385250000000");
-  EXPECT_NE(r.out.find("2 frame(s) are missing in some cameras"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning: 2 frame(s) are missing in some cameras"), std::string::npos) << r.err;
   EXPECT_EQ(j["pairs"][0]["models"]["A"]["num_measurements"], 4);
 }
 

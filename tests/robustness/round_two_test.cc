@@ -3,6 +3,11 @@
 // checks the documented outcome: exit 3 with the diagnosis pages where the data cannot
 // be calibrated (never exit 1), exit 2 with one line naming the file, the field and the fix
 // for bad input.
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -12,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rigcal/cli/detect_command.h"
+#include "rigcal/detection/board_detector.h"
 #include "rigcal/detection/observation_io.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
@@ -209,6 +215,168 @@ TEST(RoundTwo, ObservationCsvParsingIsLinearInTheRowsOfAFrame) {
     EXPECT_TRUE(Contains(e.what(), "line " + std::to_string(n + 3))) << e.what();
     EXPECT_TRUE(Contains(e.what(), "corner 17 of board 0 repeated")) << e.what();
   }
+}
+
+// Defect 5: a small PNG that claims 20000 x 20000 pixels is refused from its header, before
+// any decoding, and named; --max-image-pixels raises the limit.
+TEST(RoundTwo, HugeImageIsRefusedBeforeDecoding) {
+  const std::string data = CopyDataset(kSet, "r2_huge_image");
+  const cv::Mat huge(20000, 20000, CV_8UC1, cv::Scalar(200));
+  std::vector<uchar> png;
+  ASSERT_TRUE(cv::imencode(".png", huge, png, {cv::IMWRITE_PNG_COMPRESSION, 9}));
+  EXPECT_LT(png.size(), 2000000u);
+  long long w = 0, h = 0;
+  ASSERT_TRUE(ImageHeaderSize(png, &w, &h));
+  EXPECT_EQ(w, 20000);
+  EXPECT_EQ(h, 20000);
+  cv::Mat gray;
+  std::string problem;
+  EXPECT_FALSE(DecodeGrayImage(png, &gray, &problem));
+  EXPECT_TRUE(Contains(problem, "20000x20000 pixels, above the limit of 50000000")) << problem;
+  const std::string path = data + "/cam0/1403709385100000000.png";
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  const Outcome r = RunCalibrate({data, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(Contains(r.err, "20000x20000 pixels, above the limit")) << r.err;
+  // The limit is a flag.
+  const Outcome bad = RunCalibrate({data, "--max-image-pixels", "0", "--out", out + "2"});
+  ExpectBadInput(bad, "--max-image-pixels", "must be > 0");
+}
+
+// Headers of the other formats are read too (the limit applies before decoding).
+TEST(RoundTwo, ImageHeaderSizeOfEveryFormat) {
+  const cv::Mat img(37, 53, CV_8UC1, cv::Scalar(90));
+  for (const char* ext : {".png", ".jpg", ".bmp", ".pgm", ".tiff"}) {
+    std::vector<uchar> bytes;
+    ASSERT_TRUE(cv::imencode(ext, img, bytes)) << ext;
+    long long w = 0, h = 0;
+    ASSERT_TRUE(ImageHeaderSize(bytes, &w, &h)) << ext;
+    EXPECT_EQ(w, 53) << ext;
+    EXPECT_EQ(h, 37) << ext;
+    std::string problem;
+    cv::Mat gray;
+    EXPECT_FALSE(DecodeGrayImage(bytes, &gray, &problem, 53 * 37 - 1)) << ext;
+    EXPECT_TRUE(DecodeGrayImage(bytes, &gray, &problem, 53 * 37)) << ext << ": " << problem;
+  }
+}
+
+// Defect 6: 12-bit data in 16-bit PNGs (machine-vision cameras) was divided by 256, leaving
+// a black image in which no board is found.
+TEST(RoundTwo, TwelveBitPngsAreScaledByTheirBitDepth) {
+  const std::string data = CopyDataset(kSet, "r2_12bit");
+  for (const char* cam : {"cam0", "cam1"}) {
+    for (const auto& e : fs::directory_iterator(data + "/" + cam)) {
+      const cv::Mat eight = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
+      cv::Mat twelve;
+      eight.convertTo(twelve, CV_16U, 4095.0 / 255.0);
+      ASSERT_TRUE(cv::imwrite(e.path().string(), twelve));
+    }
+  }
+  cv::Mat gray;
+  std::string problem;
+  const std::string first = data + "/cam0/1403709385100000000.png";
+  ASSERT_TRUE(ReadGrayImage(first, &gray, &problem)) << problem;
+  double max_value = 0;
+  cv::minMaxLoc(gray, nullptr, &max_value);
+  EXPECT_GT(max_value, 200.0);  // 4095 -> 255, not 15
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  const Outcome r = RunCalibrate({data, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ReadJson(out + "/results.json")["pairs"][0]["recommended"], "A");
+}
+
+// Defect 7: the output written into the input.
+TEST(RoundTwo, OutputIntoTheDatasetIsExit2) {
+  const std::string data = CopyDataset(kSet, "r2_out_in_data");
+  ExpectBadInput(RunCalibrate({data, "--out", data}), "--out", "is the dataset folder itself");
+  ExpectBadInput(RunCalibrate({data, "--out", data + "/cam0"}), "--out",
+                 "lies in the camera folder");
+  ExpectBadInput(RunCalibrate({data, "--out", data + "/cam1/sub"}), "--out",
+                 "lies in the camera folder");
+  EXPECT_FALSE(fs::exists(data + "/cam1/sub"));
+  EXPECT_FALSE(fs::exists(data + "/results.json"));
+  // Beside the camera folders is fine.
+  EXPECT_EQ(RunCalibrate({data, "--out", data + "/calibration"}).status, 0);
+}
+
+// Defect 8: symlink loops were left out without a word.
+TEST(RoundTwo, SymlinkLoopsAreNamed) {
+  const std::string data = CopyDataset(kSet, "r2_symlink_loops");
+  fs::create_symlink("a.png", data + "/cam0/a.png");             // a.png -> a.png
+  fs::create_symlink("c.png", data + "/cam1/b.png");             // b.png <-> c.png
+  fs::create_symlink("b.png", data + "/cam1/c.png");
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  const Outcome r = RunCalibrate({data, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = ReadJson(out + "/results.json");
+  int named = 0;
+  for (const Json& w : j["warnings"]) {
+    const std::string text = w.get<std::string>();
+    named += Contains(text, "left out") && Contains(text, "symbolic links") &&
+             (Contains(text, "a.png") || Contains(text, "b.png") || Contains(text, "c.png"));
+  }
+  EXPECT_EQ(named, 3) << j["warnings"].dump(1);
+  EXPECT_TRUE(Contains(r.err, "warning: left out")) << r.err;
+}
+
+// Defect 11: warnings go to stderr, as `rigcal detect` prints them.
+TEST(RoundTwo, CalibratePrintsWarningsOnStderr) {
+  const std::string data = CopyDataset(kSet, "r2_warnings_stderr");
+  testing::WriteTextFile(data + "/cam0/notes.png", "not an image\n");
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  const Outcome r = RunCalibrate({data, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(Contains(r.err, "warning: skipped")) << r.err;
+  EXPECT_FALSE(Contains(r.out, "notes.png")) << r.out;
+}
+
+// Defect 11: a read-only --out names the folder, not a probe file.
+TEST(RoundTwo, ReadOnlyOutputNamesTheFolder) {
+  const std::string dir = testing::MakeTempDir("r2_read_only");
+  const std::string out = dir + "/ro";
+  fs::create_directories(out);
+  bool mounted = false;
+  if (geteuid() == 0) {
+    mounted = ::mount("tmpfs", out.c_str(), "tmpfs", MS_RDONLY, "size=16k") == 0;
+  } else {
+    ::chmod(out.c_str(), 0555);
+  }
+  if (geteuid() == 0 && !mounted) GTEST_SKIP() << "cannot mount a read-only tmpfs here";
+  const Outcome r = RunCalibrate({testing::TestImages(kSet), "--out", out});
+  if (mounted) ::umount2(out.c_str(), MNT_DETACH);
+  ::chmod(out.c_str(), 0755);
+  ExpectBadInput(r, out, "cannot write into the output folder");
+  EXPECT_FALSE(Contains(r.ErrorLine(), ".rigcal_write_test")) << r.err;
+}
+
+// Defect 11: an unreadable target.yaml says "permission denied". Root reads everything, so
+// as root the run is made as the unprivileged user `nobody` (skipped where that cannot be).
+TEST(RoundTwo, UnreadableTargetSaysPermissionDenied) {
+  const std::string dir = "/tmp/rigcal_r2_unreadable_target";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::permissions(dir, fs::perms::all);
+  const std::string target = dir + "/target.yaml";
+  testing::WriteTextFile(target, ReadFileToString(testing::TestImages(kSet) + "/target.yaml"));
+  fs::permissions(target, fs::perms::none);
+  std::string command = "'" + std::string(RIGCAL_BINARY_DIR) + "/rigcal' calibrate '" +
+                        testing::TestImages(kSet) + "' --target '" + target + "' --out '" + dir +
+                        "/out' 2> '" + dir + "/err.txt' > /dev/null";
+  if (geteuid() == 0) {
+    if (std::system("command -v runuser > /dev/null 2>&1") != 0) GTEST_SKIP() << "no runuser";
+    command = "runuser -u nobody -- sh -c \"" + command + "\"";
+  }
+  const int raw = std::system(command.c_str());
+  const std::string err = ReadFileToString(dir + "/err.txt");
+  if (err.find("Permission denied") != std::string::npos && err.find("rigcal") == std::string::npos) {
+    GTEST_SKIP() << "the unprivileged user cannot run the build's binary here: " << err;
+  }
+  EXPECT_EQ(WEXITSTATUS(raw), 2) << err;
+  EXPECT_TRUE(Contains(err, "permission denied")) << err;
+  EXPECT_TRUE(Contains(err, target)) << err;
+  fs::remove_all(dir);
 }
 
 }  // namespace

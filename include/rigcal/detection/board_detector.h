@@ -16,19 +16,34 @@
 
 namespace rigcal {
 
+// Images larger than this (width x height, read from the file's header before any
+// decoding) are not decoded: a 400 KB PNG can claim 20000 x 20000 pixels.
+constexpr long long kDefaultMaxImagePixels = 50000000;
+
 struct DetectorOptions {
   AprilGridDetectorOptions aprilgrid;
   CheckerboardDetectorOptions checkerboard;
-  void Check() const;  // both Check()s
+  long long max_image_pixels = kDefaultMaxImagePixels;  // > 0
+  void Check() const;  // both Check()s, and max_image_pixels > 0
 };
+
+// Width and height from an image file's header (PNG, JPEG, BMP, PGM/PPM, TIFF) without
+// decoding it; false when the header is not one of these or is damaged.
+bool ImageHeaderSize(const std::vector<unsigned char>& bytes, long long* width,
+                     long long* height);
 
 // Reads `path` as an 8-bit grey image (colour is converted). Returns false
 // and says why in `*problem` (e.g. "file is empty", "not a decodable image",
-// "truncated PNG (no IEND chunk)", "truncated JPEG (no end-of-image marker)")
-// for unreadable files. Never throws for file content.
-bool ReadGrayImage(const std::string& path, cv::Mat* gray, std::string* problem);
+// "truncated PNG (no IEND chunk)", "truncated JPEG (no end-of-image marker)",
+// "20000x20000 pixels, above the limit ...") for unreadable files. Never throws
+// for file content. 16-bit images are scaled by their real bit depth: the
+// significant bits of the largest value (12-bit data stored in 16-bit PNGs, as
+// machine-vision cameras write them, maps 4095 to 255).
+bool ReadGrayImage(const std::string& path, cv::Mat* gray, std::string* problem,
+                   long long max_pixels = kDefaultMaxImagePixels);
 // The same for the bytes of an image file (what ReadGrayImage does after reading it).
-bool DecodeGrayImage(const std::vector<unsigned char>& bytes, cv::Mat* gray, std::string* problem);
+bool DecodeGrayImage(const std::vector<unsigned char>& bytes, cv::Mat* gray, std::string* problem,
+                     long long max_pixels = kDefaultMaxImagePixels);
 
 // Not thread-safe (holds apriltag state): one per thread.
 class BoardDetector {
@@ -51,6 +66,7 @@ class BoardDetector {
  private:
   std::unique_ptr<AprilGridDetector> aprilgrid_;
   std::unique_ptr<CheckerboardDetector> checkerboard_;
+  long long max_image_pixels_ = kDefaultMaxImagePixels;
 };
 
 }  // namespace rigcal

@@ -77,6 +77,8 @@
 // depend on cv::getNumThreads() (tested).
 #pragma once
 
+#include "rigcal/detection/board_detector.h"
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,6 +102,8 @@ enum class VoStatus {
 const char* VoStatusName(VoStatus status);
 
 struct VisualOdometryOptions {
+  // Images with more pixels are skipped without decoding (ReadGrayImage). > 0.
+  long long max_image_pixels = kDefaultMaxImagePixels;
   // --- Front end ---
   // Features kept per frame (grid-bucketed). > 0.
   int max_features = 400;

@@ -14,6 +14,9 @@
 
 namespace rigcal {
 
-std::string ConsoleSummary(const CalibrationReport& report, bool color = false);
+// `include_warnings`: end with the report's warnings (rigcal calibrate prints them to
+// stderr instead, as every command does).
+std::string ConsoleSummary(const CalibrationReport& report, bool color = false,
+                           bool include_warnings = true);
 
 }  // namespace rigcal
