@@ -183,10 +183,24 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
                                  const NuisanceState& state, const EstimatorOptions& options,
                                  bool robust)
     : model_(model), active_(active), options_(options) {
-  unknowns_ = Pack(state.unknowns);
-  scalars_ = state.scalars;
-  RIGCAL_CHECK_EQ(static_cast<int>(scalars_.size()), model.num_scalars);
-  for (int k : active_) nuisance_.push_back(PackRigid3(state.nuisance[k]));
+  RIGCAL_CHECK_EQ(static_cast<int>(state.scalars.size()), model.num_scalars);
+  arena_.resize(7 * state.unknowns.size() + state.scalars.size() + 7 * active_.size());
+  double* next = arena_.data();
+  for (const std::array<double, 7>& u : Pack(state.unknowns)) {
+    std::copy(u.begin(), u.end(), next);
+    unknowns_.push_back(next);
+    next += 7;
+  }
+  for (double x : state.scalars) {
+    *next = x;
+    scalars_.push_back(next++);
+  }
+  for (int k : active_) {
+    const std::array<double, 7> q = PackRigid3(state.nuisance[k]);
+    std::copy(q.begin(), q.end(), next);
+    nuisance_.push_back(next);
+    next += 7;
+  }
   if (robust && !model.correlated()) {
     if (options.robust_loss == RobustLoss::kHuber) {
       loss_ = std::make_unique<ceres::HuberLoss>(options.robust_loss_scale);
@@ -198,16 +212,16 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(po);
-  for (auto& u : unknowns_) problem_->AddParameterBlock(u.data(), 7, &manifold_);
-  for (double& x : scalars_) problem_->AddParameterBlock(&x, 1);
-  for (auto& p : nuisance_) problem_->AddParameterBlock(p.data(), 7, &manifold_);
+  for (double* u : unknowns_) problem_->AddParameterBlock(u, 7, &manifold_);
+  for (double* x : scalars_) problem_->AddParameterBlock(x, 1);
+  for (double* q : nuisance_) problem_->AddParameterBlock(q, 7, &manifold_);
   const int nu = model.num_unknowns + model.num_scalars;  // group blocks before the nuisance
   if (!model.correlated()) {
     for (size_t i = 0; i < active_.size(); ++i) {
       std::vector<double*> blocks;
-      for (auto& u : unknowns_) blocks.push_back(u.data());
-      for (double& x : scalars_) blocks.push_back(&x);
-      blocks.push_back(nuisance_[i].data());
+      for (double* u : unknowns_) blocks.push_back(u);
+      for (double* x : scalars_) blocks.push_back(x);
+      blocks.push_back(nuisance_[i]);
       problem_->AddResidualBlock(WhitenedCost(model, active_[i]).release(), loss_.get(), blocks);
     }
     return;
@@ -215,15 +229,15 @@ NuisanceProblem::NuisanceProblem(const NuisanceModel& model, const std::vector<i
   std::vector<std::unique_ptr<ceres::CostFunction>> inner;
   std::vector<std::vector<int>> indices;
   std::vector<double*> blocks;
-  for (auto& u : unknowns_) blocks.push_back(u.data());
-  for (double& x : scalars_) blocks.push_back(&x);
+  for (double* u : unknowns_) blocks.push_back(u);
+  for (double* x : scalars_) blocks.push_back(x);
   for (size_t i = 0; i < active_.size(); ++i) {
     inner.emplace_back(model.make_cost(active_[i], Matrix6d::Identity(), Matrix6d::Identity()));
     std::vector<int> idx;
     for (int u = 0; u < nu; ++u) idx.push_back(u);
     idx.push_back(nu + static_cast<int>(i));
     indices.push_back(idx);
-    blocks.push_back(nuisance_[i].data());
+    blocks.push_back(nuisance_[i]);
   }
   std::vector<int> sizes(blocks.size(), 7);
   for (int j = 0; j < model.num_scalars; ++j) sizes[model.num_unknowns + j] = 1;
@@ -240,9 +254,12 @@ ceres::Solver::Summary NuisanceProblem::Solve() {
   } else {
     so.linear_solver_type = ceres::DENSE_SCHUR;
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (auto& p : nuisance_) ordering->AddElementToGroup(p.data(), 0);
-    for (auto& u : unknowns_) ordering->AddElementToGroup(u.data(), 1);
-    for (double& x : scalars_) ordering->AddElementToGroup(&x, 1);
+    // Nuisances eliminated first; each unknown in a group of its own, so that their order
+    // is the code's, not their addresses' (which change with the heap's layout).
+    for (double* q : nuisance_) ordering->AddElementToGroup(q, 0);
+    int group = 1;
+    for (double* u : unknowns_) ordering->AddElementToGroup(u, group++);
+    for (double* x : scalars_) ordering->AddElementToGroup(x, group++);
     so.linear_solver_ordering = ordering;
   }
   ceres::Solver::Summary summary;
@@ -252,10 +269,11 @@ ceres::Solver::Summary NuisanceProblem::Solve() {
 
 void NuisanceProblem::CopyTo(NuisanceState* state) const {
   state->unknowns.clear();
-  for (const auto& u : unknowns_) state->unknowns.push_back(UnpackRigid3(u.data()));
-  state->scalars = scalars_;
+  for (const double* u : unknowns_) state->unknowns.push_back(UnpackRigid3(u));
+  state->scalars.clear();
+  for (const double* x : scalars_) state->scalars.push_back(*x);
   for (size_t i = 0; i < active_.size(); ++i) {
-    state->nuisance[active_[i]] = UnpackRigid3(nuisance_[i].data());
+    state->nuisance[active_[i]] = UnpackRigid3(nuisance_[i]);
   }
 }
 
@@ -278,15 +296,15 @@ ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options) {
 bool NuisanceProblem::Covariance(std::vector<Matrix6d>* covs, std::string* message) {
   ceres::Covariance covariance(CovarianceOptions(options_));
   std::vector<std::pair<const double*, const double*>> blocks;
-  for (const auto& u : unknowns_) blocks.emplace_back(u.data(), u.data());
+  for (const double* u : unknowns_) blocks.emplace_back(u, u);
   if (!covariance.Compute(blocks, problem_.get())) {
     *message = "ceres::Covariance failed (rank-deficient Jacobian)";
     return false;
   }
   covs->clear();
-  for (const auto& u : unknowns_) {
+  for (const double* u : unknowns_) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
-    if (!covariance.GetCovarianceBlockInTangentSpace(u.data(), u.data(), c.data())) {
+    if (!covariance.GetCovarianceBlockInTangentSpace(u, u, c.data())) {
       *message = "ceres::Covariance could not return a block";
       return false;
     }
@@ -300,14 +318,14 @@ bool NuisanceProblem::JointCovariance(Eigen::MatrixXd* cov, std::string* message
   std::vector<const double*> ptrs;
   std::vector<int> offset, size;
   int dim = 0;
-  for (const auto& u : unknowns_) {
-    ptrs.push_back(u.data());
+  for (const double* u : unknowns_) {
+    ptrs.push_back(u);
     offset.push_back(dim);
     size.push_back(6);
     dim += 6;
   }
-  for (const double& x : scalars_) {
-    ptrs.push_back(&x);
+  for (const double* x : scalars_) {
+    ptrs.push_back(x);
     offset.push_back(dim);
     size.push_back(1);
     dim += 1;

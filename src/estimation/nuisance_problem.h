@@ -68,9 +68,13 @@ class NuisanceProblem {
   const NuisanceModel& model_;
   std::vector<int> active_;
   EstimatorOptions options_;
-  std::vector<std::array<double, 7>> unknowns_;
-  std::vector<double> scalars_;
-  std::vector<std::array<double, 7>> nuisance_;  // indexed like active_
+  // Every parameter block in one buffer, [unknowns | scalars | nuisance]: ceres::Covariance
+  // orders its columns by block address, so separate allocations made the covariance's
+  // last digits depend on the heap's layout. The pointers index into it.
+  std::vector<double> arena_;
+  std::vector<double*> unknowns_;  // 7 doubles each
+  std::vector<double*> scalars_;   // 1 double each
+  std::vector<double*> nuisance_;  // 7 doubles each, indexed like active_
   Se3LeftManifold manifold_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::Problem> problem_;

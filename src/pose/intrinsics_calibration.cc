@@ -88,28 +88,54 @@ bool Adjust(const IntrinsicsCalibrationOptions& options, bool with_covariance, C
   std::unique_ptr<ceres::LossFunction> loss;
   if (options.huber_loss_px > 0.0) loss = std::make_unique<ceres::HuberLoss>(options.huber_loss_px);
   int num_corners = 0;
+  // Every parameter block in one buffer, intrinsics first: ceres::Covariance orders its
+  // columns by block address, so separate allocations made the covariance's last digits
+  // depend on the heap's layout.
+  const size_t p = camera->params.size();
+  std::vector<double> storage(p + 7 * views->size());
+  std::copy(camera->params.begin(), camera->params.end(), storage.begin());
+  for (size_t k = 0; k < views->size(); ++k) {
+    std::copy((*views)[k].pose.begin(), (*views)[k].pose.end(), storage.begin() + p + 7 * k);
+  }
+  double* params = storage.data();
+  const auto pose_block = [&](size_t k) { return storage.data() + p + 7 * k; };
   VisitCameraModel(camera->model_id, [&](auto model) {
     using Model = decltype(model);
-    for (View& view : *views) {
+    for (size_t k = 0; k < views->size(); ++k) {
+      const View& view = (*views)[k];
       for (const CornerObservation& c : view.observation->corners) {
         problem.AddResidualBlock(
             BoardReprojectionError<Model>::Create(c.pixel, c.point_in_board, 1.0), loss.get(),
-            camera->params.data(), view.pose.data());
+            params, pose_block(k));
         ++num_corners;
       }
-      problem.SetManifold(view.pose.data(), &manifold);
+      problem.SetManifold(pose_block(k), &manifold);
     }
     return 0;
   });
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::SPARSE_SCHUR;
+  // One non-eliminated block (the intrinsics): the reduced system is tiny and dense. Eigen's
+  // dense Cholesky on it gives the same bits run after run (SuiteSparse's, through BLAS
+  // kernels that depend on memory alignment, did not).
+  solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+  solver_options.dense_linear_algebra_library_type = ceres::EIGEN;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = 1e-12;
   solver_options.gradient_tolerance = 1e-12;
   solver_options.parameter_tolerance = 1e-12;
   solver_options.num_threads = 1;
+  // An explicit elimination ordering (poses, then intrinsics): Ceres's own depends on where
+  // the blocks happen to lie in memory, which made the last digits differ from run to run.
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (size_t k = 0; k < views->size(); ++k) ordering->AddElementToGroup(pose_block(k), 0);
+  ordering->AddElementToGroup(params, 1);
+  solver_options.linear_solver_ordering = ordering;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
+  std::copy(storage.begin(), storage.begin() + p, camera->params.begin());
+  for (size_t k = 0; k < views->size(); ++k) {
+    std::copy(pose_block(k), pose_block(k) + 7, (*views)[k].pose.begin());
+  }
   if (!summary.IsSolutionUsable() || !(camera->params[0] > 0.0) || !(camera->params[1] > 0.0)) {
     return false;
   }
@@ -119,14 +145,14 @@ bool Adjust(const IntrinsicsCalibrationOptions& options, bool with_covariance, C
   cov_options.algorithm_type = ceres::DENSE_SVD;
   cov_options.num_threads = 1;
   ceres::Covariance cov(cov_options);
-  const double* block = camera->params.data();
+  const double* block = params;
   std::vector<std::pair<const double*, const double*>> blocks = {{block, block}};
   if (!cov.Compute(blocks, &problem)) return true;  // singular: no covariance
-  const int p = static_cast<int>(camera->params.size());
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(p, p);
   if (!cov.GetCovarianceBlock(block, block, c.data())) return true;
   // Ceres' covariance is for unit-variance residuals: scale by the measured variance.
-  const int dof = std::max(1, 2 * num_corners - p - 6 * static_cast<int>(views->size()));
+  const int dof = std::max(1, 2 * num_corners - static_cast<int>(p) -
+                                  6 * static_cast<int>(views->size()));
   const double sigma2 = 2.0 * summary.final_cost / dof;
   *covariance = sigma2 * c;
   return true;

@@ -375,15 +375,34 @@ ceres::Solver::Summary Solve(RigProblemData* data, const RigBundleAdjustmentOpti
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
-  const bool sparse = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
-                      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE);
-  solver_options.linear_solver_type = sparse ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+  // The reduced system (intrinsics, extrinsics, board transforms) is small and dense:
+  // Eigen's dense Cholesky on it gives the same bits in every run, where SuiteSparse's,
+  // through BLAS kernels that depend on memory alignment, did not.
+  solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+  solver_options.dense_linear_algebra_library_type = ceres::EIGEN;
+  // Poses are eliminated first; every other block gets a group of its own, in the rig's
+  // order (camera by camera: intrinsics, extrinsics; then the boards). Ceres orders the
+  // blocks of one group (and GetParameterBlocks lists them) by address, which changes with
+  // the heap's layout and made the last digits differ from run to run.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  std::set<const double*> pose_blocks;
-  for (const internal::Block7& p : data->poses) pose_blocks.insert(p.data());
   std::vector<double*> blocks;
   problem.GetParameterBlocks(&blocks);
-  for (double* block : blocks) ordering->AddElementToGroup(block, pose_blocks.count(block) ? 0 : 1);
+  const std::set<double*> in_problem(blocks.begin(), blocks.end());
+  for (internal::Block7& p : data->poses) {
+    if (in_problem.count(p.data())) ordering->AddElementToGroup(p.data(), 0);
+  }
+  std::vector<double*> rig_blocks;
+  for (int k = 0; k < data->num_cameras; ++k) {
+    rig_blocks.push_back(data->cameras[k].params.data());
+    rig_blocks.push_back(data->T_cam_cam0[k].data());
+  }
+  for (internal::Block7& b : data->T_ref_board) rig_blocks.push_back(b.data());
+  int group = 1;
+  for (double* block : rig_blocks) {
+    if (in_problem.count(block)) ordering->AddElementToGroup(block, group++);
+  }
+  RIGCAL_CHECK_EQ(ordering->NumElements(), static_cast<int>(blocks.size()))
+      << "rig bundle adjustment: a parameter block is missing from the ordering";
   solver_options.linear_solver_ordering = ordering;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);

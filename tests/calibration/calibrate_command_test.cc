@@ -126,10 +126,8 @@ TEST(Calibrate, PureTranslationIsExit3WithDiagnosisOnly) {
 }
 
 TEST(Calibrate, SameInputGivesByteIdenticalResults) {
-  // Two separate runs of the binary with the same arguments. (Across thread
-  // counts the detections are identical, but the last bits of covariances
-  // may differ: SuiteSparse/BLAS sum in an order that depends on the
-  // alignment of their buffers.)
+  // Two separate runs of the binary with the same arguments (robustness/round_two_test
+  // varies --threads and OUTDIR too).
   const std::string a = testing::MakeTempDir("calibrate_det_a");
   const std::string b = testing::MakeTempDir("calibrate_det_b");
   for (const std::string& out : {a, b}) {

@@ -287,6 +287,39 @@ TEST(RoundTwo, TwelveBitPngsAreScaledByTheirBitDepth) {
   EXPECT_EQ(ReadJson(out + "/results.json")["pairs"][0]["recommended"], "A");
 }
 
+// Defect 9: results depended on OUTDIR's name and state and on --threads (Ceres ordered
+// parameter blocks, and ceres::Covariance its columns, by memory address). Three runs of the
+// binary: --threads 1 into a new short-named folder, --threads 2 into a long-named one, and
+// --threads 2 into a folder that holds an earlier run's outputs and a file of the user's.
+TEST(RoundTwo, OutputsAreByteIdenticalWhateverOutdirAndThreads) {
+  const std::string base = testing::MakeTempDir("r2_determinism");
+  const std::string outs[3] = {base + "/a", base + "/a_much_longer_folder_name_than_the_first",
+                               base + "/existing"};
+  testing::WriteTextFile(outs[2] + "/notes.txt", "mine\n");
+  testing::WriteTextFile(outs[2] + "/camchain.yaml", "earlier run\n");
+  const char* threads[3] = {"1", "2", "2"};
+  for (int i = 0; i < 3; ++i) {
+    const std::string command = "'" + std::string(RIGCAL_BINARY_DIR) + "/rigcal' calibrate '" +
+                                testing::TestImages(kSet) + "' --threads " + threads[i] +
+                                " --out '" + outs[i] + "' > /dev/null 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
+  const auto without_times = [](std::string html) {
+    const size_t at = html.find("<p>Times:");
+    if (at != std::string::npos) html.erase(at, html.find("</p>", at) - at);
+    return html;
+  };
+  for (const char* f : {"results.json", "camchain.yaml", "stereo_cam0_cam1.yaml", "report.html"}) {
+    std::string first = ReadFileToString(outs[0] + "/" + f);
+    if (std::string(f) == "report.html") first = without_times(first);
+    for (int i = 1; i < 3; ++i) {
+      std::string other = ReadFileToString(outs[i] + "/" + f);
+      if (std::string(f) == "report.html") other = without_times(other);
+      EXPECT_TRUE(first == other) << f << " of run " << i << " differs from run 0";
+    }
+  }
+}
+
 // Defect 7: the output written into the input.
 TEST(RoundTwo, OutputIntoTheDatasetIsExit2) {
   const std::string data = CopyDataset(kSet, "r2_out_in_data");
