@@ -1,11 +1,18 @@
 #include "rigcal/cli/calibrate_command.h"
 
 #include <algorithm>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -27,6 +34,7 @@
 #include "rigcal/report/html_report.h"
 #include "rigcal/report/results_writer.h"
 #include "rigcal/util/atomic_file.h"
+#include "rigcal/util/cleanup.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal::cli {
@@ -105,24 +113,71 @@ void ThrowIfOutputInsideDataset(const Dataset& dataset, const std::string& out_d
   }
 }
 
-// On exit status 3 only results.json describes OUTDIR: removes the
-// calibration files an earlier successful run left there (camchain.yaml,
-// stereo_*.yaml; report.html is rewritten with the refusal banner), so that no
-// script picks up a calibration the current data does not support. Returns the
-// names removed, sorted.
-std::vector<std::string> RemoveStaleCalibrationFiles(const fs::path& out) {
-  std::vector<std::string> removed;
+// The calibration files in OUTDIR (camchain.yaml, stereo_*.yaml), sorted: what an earlier
+// run left that this run must replace or remove, so that no script picks up a calibration
+// the current data does not support.
+std::vector<std::string> CalibrationFileNames(const fs::path& out) {
+  std::vector<std::string> names;
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(out, ec)) {
     const std::string name = e.path().filename().string();
     const bool stereo = name.rfind("stereo_", 0) == 0 && e.path().extension() == ".yaml";
-    if (!(name == "camchain.yaml" || stereo)) continue;
-    std::error_code rm;
-    if (e.is_regular_file(rm) && fs::remove(e.path(), rm)) removed.push_back(name);
+    std::error_code st;
+    if ((name == "camchain.yaml" || stereo) && e.is_regular_file(st)) names.push_back(name);
   }
-  std::sort(removed.begin(), removed.end());
-  return removed;
+  std::sort(names.begin(), names.end());
+  return names;
 }
+
+// Who holds the flock on the folder open as `fd`, from /proc/locks, as " (pid N: command)";
+// empty when that cannot be told.
+std::string LockHolder(int fd) {
+  struct stat st;
+  if (::fstat(fd, &st) != 0) return "";
+  std::ifstream locks("/proc/locks");
+  std::string line;
+  while (std::getline(locks, line)) {
+    std::istringstream in(line);
+    std::string index, kind, mode, access, pid, id;
+    if (!(in >> index >> kind)) continue;
+    if (kind == "->") in >> kind;  // a waiter's line
+    if (!(in >> mode >> access >> pid >> id) || kind != "FLOCK") continue;
+    const size_t colon = id.rfind(':');
+    if (colon == std::string::npos || id.substr(colon + 1) != std::to_string(st.st_ino)) continue;
+    std::ifstream cmdline("/proc/" + pid + "/cmdline");
+    std::string command((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+    std::replace(command.begin(), command.end(), '\0', ' ');
+    while (!command.empty() && command.back() == ' ') command.pop_back();
+    return " (pid " + pid + (command.empty() ? "" : ": " + command) + ")";
+  }
+  return "";
+}
+
+// An advisory lock on OUTDIR for the whole run: a second run into the same folder stops
+// with exit 2 and names the holder, instead of interleaving its files with the first's.
+class OutputFolderLock {
+ public:
+  explicit OutputFolderLock(const std::string& dir) {
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) return;
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const std::string holder = LockHolder(fd_);
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(dir, "--out",
+                       "is in use by another rigcal run" + holder +
+                           "; wait for it to finish or choose another folder");
+    }
+  }
+  ~OutputFolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  OutputFolderLock(const OutputFolderLock&) = delete;
+  OutputFolderLock& operator=(const OutputFolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::string>& models,
                              const std::string& motion_pairs, const std::string& intrinsics_path) {
@@ -310,46 +365,48 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   const Clock::time_point t_report = Clock::now();
   const fs::path out(out_dir);
   const bool color = isatty(STDOUT_FILENO) != 0;
-  if (!report.Refusals().empty()) {
-    const std::vector<std::string> stale = RemoveStaleCalibrationFiles(out);
-    // The diagnosis only: results.json and report.html (whose banner says that no
-    // calibration was written and why); no camchain.yaml, no stereo files.
-    report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
-    WriteFilesAtomically({{(out / "report.html").string(), HtmlReportString(report)},
-                          {(out / "results.json").string(), ResultsJsonString(report)}});
-    std::cout << ConsoleSummary(report, color, /*include_warnings=*/false);
-    PrintWarnings(report);
+  // Every output of the run goes in as one set (CommitOutputSet): a reader of OUTDIR sees
+  // the earlier run's files or this run's, never a mix, whenever the run stops.
+  std::vector<std::pair<std::string, std::string>> files;
+  std::set<std::string> names;
+  const bool refused = !report.Refusals().empty();
+  if (!refused) {
+    try {
+      files.emplace_back("camchain.yaml", CamchainYamlToString(CamchainFromReport(report)));
+    } catch (const InputError& e) {
+      throw InputError((out / "camchain.yaml").string(), e.field(),
+                       "cannot write an invalid camchain: " + e.problem());
+    }
+    for (size_t i = 0; i < report.pairs.size(); ++i) {
+      const PairReport& p = report.pairs[i];
+      files.emplace_back("stereo_" + report.cameras[p.camera_a].name + "_" +
+                             report.cameras[p.camera_b].name + ".yaml",
+                         StereoFileString(report, static_cast<int>(i)));
+    }
+  }
+  report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
+  files.emplace_back("report.html", HtmlReportString(report));
+  files.emplace_back("results.json", ResultsJsonString(report));
+  for (const auto& f : files) names.insert(f.first);
+  // An earlier run's calibration files that this run does not write (all of them on exit
+  // 3: no stale calibration survives beside the diagnosis).
+  std::vector<std::string> stale;
+  for (const std::string& name : CalibrationFileNames(out)) {
+    if (!names.count(name)) stale.push_back(name);
+  }
+  CommitOutputSet(out_dir, files, stale);
+  std::cout << ConsoleSummary(report, color, /*include_warnings=*/false);
+  PrintWarnings(report);
+  if (refused) {
     if (!stale.empty()) {
-      std::string names;
-      for (const std::string& f : stale) names += (names.empty() ? "" : ", ") + f;
-      std::cerr << "rigcal calibrate: removed the earlier run's " << names << " from "
-                << out_dir << " (they no longer match results.json)\n";
+      std::string list;
+      for (const std::string& f : stale) list += (list.empty() ? "" : ", ") + f;
+      std::cerr << "rigcal calibrate: removed the earlier run's " << list << " from " << out_dir
+                << " (they no longer match results.json)\n";
     }
     std::cerr << "rigcal calibrate: " << RefusalMessage(report) << "\n";
     return static_cast<int>(ExitCode::kUnobservable);
   }
-  // All files are written as one: a full disk or a failing write leaves the
-  // previous run's outputs complete and unchanged.
-  std::vector<std::pair<std::string, std::string>> files;
-  const std::string camchain_path = (out / "camchain.yaml").string();
-  try {
-    files.emplace_back(camchain_path, CamchainYamlToString(CamchainFromReport(report)));
-  } catch (const InputError& e) {
-    throw InputError(camchain_path, e.field(), "cannot write an invalid camchain: " + e.problem());
-  }
-  for (size_t i = 0; i < report.pairs.size(); ++i) {
-    const PairReport& p = report.pairs[i];
-    files.emplace_back((out / ("stereo_" + report.cameras[p.camera_a].name + "_" +
-                               report.cameras[p.camera_b].name + ".yaml"))
-                           .string(),
-                       StereoFileString(report, static_cast<int>(i)));
-  }
-  report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
-  files.emplace_back((out / "report.html").string(), HtmlReportString(report));
-  files.emplace_back((out / "results.json").string(), ResultsJsonString(report));
-  WriteFilesAtomically(files);
-  std::cout << ConsoleSummary(report, color, /*include_warnings=*/false);
-  PrintWarnings(report);
   std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
               out_dir.c_str());
   std::printf("time: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s, report %.2f s\n",
@@ -361,6 +418,8 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
 }  // namespace
 
 int RunCalibrate(int argc, char** argv) {
+  // From here on SIGINT and SIGTERM remove this run's temporaries and exit 130 / 143.
+  InstallCleanupOnSignal();
   CLI::App app(
       "Calibrate a camera rig: detect boards (or read observations), calibrate or load the\n"
       "intrinsics, and estimate every camera pair with the paper's Models A (AX=B), B (AX=YB)\n"
@@ -445,7 +504,13 @@ int RunCalibrate(int argc, char** argv) {
   input.target_file = target_path;
   if (dataset) ThrowIfOutputInsideDataset(*dataset, out_dir);
   const std::vector<fs::path> created = PrepareOutputFolder(out_dir);
+  // Folders this run created go again if it is interrupted (rmdir: only while empty).
+  std::vector<std::unique_ptr<ScopedCleanup>> created_cleanup;
+  for (auto it = created.rbegin(); it != created.rend(); ++it) {
+    created_cleanup.push_back(std::make_unique<ScopedCleanup>(it->string(), true));
+  }
   try {
+    const OutputFolderLock lock(out_dir);
     return DetectCalibrateAndWrite(std::move(dataset), observations_dir, threads, options,
                                    out_dir, &input);
   } catch (...) {

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <memory>
 
 #include <plplot/plstream.h>
 
 #include "rigcal/util/atomic_file.h"
+#include "rigcal/util/cleanup.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
@@ -31,11 +33,18 @@ enum Colour {
 class PngCanvas {
  public:
   explicit PngCanvas(const PlotStyle& style) {
-    char name[] = "/tmp/rigcal_plot_XXXXXX";
-    const int fd = mkstemp(name);
-    RIGCAL_CHECK(fd >= 0) << "cannot create a temporary file for a plot";
+    // In $TMPDIR (or /tmp), registered for removal if the run is interrupted.
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
+    if (ec) dir = "/tmp";
+    std::string tmpl = (dir / "rigcal_plot_XXXXXX").string();
+    std::vector<char> name(tmpl.begin(), tmpl.end());
+    name.push_back('\0');
+    const int fd = mkstemp(name.data());
+    RIGCAL_CHECK(fd >= 0) << "cannot create a temporary file for a plot in " << dir.string();
     ::close(fd);
-    path_ = name;
+    path_ = name.data();
+    cleanup_ = RegisterCleanup(path_);  // removed if the run is interrupted
     pls_ = std::make_unique<plstream>();
     pls_->sdev("pngcairo");
     pls_->sfnam(path_.c_str());
@@ -51,7 +60,10 @@ class PngCanvas {
     pls_->init();
     pls_->schr(0.0, 0.8);
   }
-  ~PngCanvas() { std::remove(path_.c_str()); }
+  ~PngCanvas() {
+    std::remove(path_.c_str());
+    UnregisterCleanup(cleanup_);
+  }
   PngCanvas(const PngCanvas&) = delete;
   PngCanvas& operator=(const PngCanvas&) = delete;
 
@@ -73,6 +85,7 @@ class PngCanvas {
 
  private:
   std::string path_;
+  int cleanup_ = -1;
   std::unique_ptr<plstream> pls_;
 };
 

@@ -9,14 +9,41 @@
 #include <cstring>
 #include <fstream>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
+#include "rigcal/util/cleanup.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
 
 namespace {
+
+// Temporaries being written, with their signal-cleanup handles (rigcal/util/cleanup.h).
+std::mutex g_temporaries_mutex;
+std::map<std::string, int> g_temporaries;
+
+void TrackTemporary(const std::string& tmp_path) {
+  const int handle = RegisterCleanup(tmp_path);
+  std::lock_guard<std::mutex> lock(g_temporaries_mutex);
+  g_temporaries[tmp_path] = handle;
+}
+
+void ForgetTemporary(const std::string& tmp_path) {
+  std::lock_guard<std::mutex> lock(g_temporaries_mutex);
+  auto it = g_temporaries.find(tmp_path);
+  if (it == g_temporaries.end()) return;
+  UnregisterCleanup(it->second);
+  g_temporaries.erase(it);
+}
+
+void RemoveTemporary(const std::string& tmp_path) {
+  std::remove(tmp_path.c_str());
+  ForgetTemporary(tmp_path);
+}
 
 // Writes `content` to a new temporary file next to `path`, flushed to disk
 // and made 0644; returns its name. On failure nothing is left behind.
@@ -30,10 +57,11 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
                                    "); check that the folder exists and is writable");
   }
   const std::string tmp_path(name.data());
+  TrackTemporary(tmp_path);
   auto fail = [&](const char* what) {
     const int err = errno;
     ::close(fd);
-    std::remove(tmp_path.c_str());
+    RemoveTemporary(tmp_path);
     throw InputError(path, "", std::string(what) + " (" + std::strerror(err) +
                                    "); free disk space or choose another --out folder");
   };
@@ -53,7 +81,7 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
   ::fchmod(fd, 0644);
   if (::close(fd) != 0) {
     const int err = errno;
-    std::remove(tmp_path.c_str());
+    RemoveTemporary(tmp_path);
     throw InputError(path, "", std::string("cannot close output file (") + std::strerror(err) +
                                    "); free disk space or choose another --out folder");
   }
@@ -63,9 +91,10 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
 void Rename(const std::string& tmp_path, const std::string& path) {
   if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {
     const int err = errno;
-    std::remove(tmp_path.c_str());
+    RemoveTemporary(tmp_path);
     throw InputError(path, "", std::string("cannot replace output file (") + std::strerror(err) + ")");
   }
+  ForgetTemporary(tmp_path);
 }
 
 }  // namespace
@@ -79,17 +108,153 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
   try {
     for (const auto& [path, content] : files) temporaries.push_back(WriteTemporary(path, content));
   } catch (...) {
-    for (const std::string& tmp : temporaries) std::remove(tmp.c_str());
+    for (const std::string& tmp : temporaries) RemoveTemporary(tmp);
     throw;
   }
   for (size_t i = 0; i < files.size(); ++i) {
     try {
       Rename(temporaries[i], files[i].first);
     } catch (...) {
-      for (size_t k = i + 1; k < files.size(); ++k) std::remove(temporaries[k].c_str());
+      for (size_t k = i + 1; k < files.size(); ++k) RemoveTemporary(temporaries[k]);
       throw;
     }
   }
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr size_t kMaxLinkedEntries = 1000;
+
+// Writes `content` into the new file `path` (fsync'ed); false on any failure.
+bool WriteNewFile(const std::string& path, const std::string& content, int* error) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) {
+    *error = errno;
+    return false;
+  }
+  const char* data = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      *error = errno;
+      ::close(fd);
+      return false;
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    *error = errno;
+    return false;
+  }
+  return true;
+}
+
+void SyncFolder(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Mirrors `from` into the new folder `to` with hard links (folders recreated, symlinks
+// copied), leaving out `skip` at the top level; every created path is appended to
+// `created` (and registered for cleanup). False when something cannot be linked.
+bool LinkTree(const fs::path& from, const fs::path& to, const std::set<std::string>& skip,
+              bool top, std::vector<std::pair<std::string, int>>* created) {
+  std::error_code ec;
+  for (fs::directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (top && skip.count(name)) continue;
+    if (created->size() >= kMaxLinkedEntries) return false;
+    const fs::path target = to / name;
+    const fs::file_status st = fs::symlink_status(it->path(), ec);
+    if (ec) return false;
+    if (fs::is_symlink(st)) {
+      const fs::path link = fs::read_symlink(it->path(), ec);
+      if (ec || ::symlink(link.c_str(), target.c_str()) != 0) return false;
+      created->emplace_back(target.string(), RegisterCleanup(target.string()));
+    } else if (fs::is_directory(st)) {
+      if (::mkdir(target.c_str(), 0755) != 0) return false;
+      created->emplace_back(target.string(), RegisterCleanup(target.string(), true));
+      if (!LinkTree(it->path(), target, skip, false, created)) return false;
+    } else {
+      if (::link(it->path().c_str(), target.c_str()) != 0) return false;
+      created->emplace_back(target.string(), RegisterCleanup(target.string()));
+    }
+  }
+  return !ec;
+}
+
+}  // namespace
+
+bool CommitOutputSet(const std::string& dir,
+                     const std::vector<std::pair<std::string, std::string>>& files,
+                     const std::vector<std::string>& remove) {
+  std::error_code ec;
+  const fs::path folder = fs::absolute(dir, ec).lexically_normal();
+  const fs::path parent = folder.parent_path();
+  std::set<std::string> skip(remove.begin(), remove.end());
+  for (const auto& f : files) skip.insert(f.first);
+  // The staging folder beside `dir`, on the same file system unless `dir` is a mount point.
+  std::string tmpl = (parent / ("." + folder.filename().string() + ".rigcal-XXXXXX")).string();
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  std::vector<std::pair<std::string, int>> created;  // newest last
+  const auto discard = [&]() {
+    for (auto it = created.rbegin(); it != created.rend(); ++it) {
+      fs::remove(it->first, ec);
+      UnregisterCleanup(it->second);
+    }
+    created.clear();
+  };
+  bool swapped = false;
+  if (::mkdtemp(name.data()) != nullptr) {
+    const std::string staging(name.data());
+    created.emplace_back(staging, RegisterCleanup(staging, true));
+    struct stat st;
+    if (::stat(folder.c_str(), &st) == 0) ::chmod(staging.c_str(), st.st_mode & 07777);
+    bool ok = LinkTree(folder, staging, skip, true, &created);
+    int error = 0;
+    for (size_t i = 0; ok && i < files.size(); ++i) {
+      const std::string path = (fs::path(staging) / files[i].first).string();
+      ok = WriteNewFile(path, files[i].second, &error);
+      if (ok) created.emplace_back(path, RegisterCleanup(path));
+    }
+    if (!ok && (error == ENOSPC || error == EDQUOT || error == EFBIG)) {
+      discard();
+      throw InputError((folder / files.front().first).string(), "",
+                       std::string("cannot write output file (") + std::strerror(error) +
+                           "); free disk space or choose another --out folder");
+    }
+    if (ok) {
+      SyncFolder(staging);
+      swapped = ::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, folder.c_str(),
+                            RENAME_EXCHANGE) == 0;
+    }
+    if (swapped) {
+      SyncFolder(parent.string());
+      // `staging` now names the old folder: its registrations point at the old entries,
+      // which are exactly what is to be removed.
+      fs::remove_all(staging, ec);
+      for (auto& c : created) UnregisterCleanup(c.second);
+      created.clear();
+    } else {
+      discard();
+    }
+  }
+  if (swapped) return true;
+  // Each file atomically on its own, then the removals.
+  std::vector<std::pair<std::string, std::string>> paths;
+  for (const auto& f : files) paths.emplace_back((folder / f.first).string(), f.second);
+  WriteFilesAtomically(paths);
+  for (const std::string& r : remove) fs::remove(folder / r, ec);
+  return false;
 }
 
 std::string ReadFileToString(const std::string& path) {

@@ -3,13 +3,18 @@
 // checks the documented outcome: exit 3 with the diagnosis pages where the data cannot
 // be calibrated (never exit 1), exit 2 with one line naming the file, the field and the fix
 // for bad input.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -318,6 +323,120 @@ TEST(RoundTwo, OutputsAreByteIdenticalWhateverOutdirAndThreads) {
       EXPECT_TRUE(first == other) << f << " of run " << i << " differs from run 0";
     }
   }
+}
+
+// Runs `rigcal calibrate ARGS` as a child process with TMPDIR=`tmpdir`; after
+// `delay_ms` (if >= 0) sends it `sig`. Returns the exit status (128 + signal when killed
+// by one it handles).
+int RunBinary(const std::vector<std::string>& args, const std::string& tmpdir, int delay_ms,
+              int sig) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("TMPDIR", tmpdir.c_str(), 1);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    std::vector<std::string> all = {std::string(RIGCAL_BINARY_DIR) + "/rigcal", "calibrate"};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  if (delay_ms >= 0) {
+    usleep(static_cast<useconds_t>(delay_ms) * 1000);
+    kill(pid, sig);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return WIFSIGNALED(status) ? 256 + WTERMSIG(status) : -1;
+}
+
+// Which run wrote `out`: "stereo_aprilgrid", "stereo_checkerboard", or "mixed: ..." when the
+// files disagree (or "incomplete").
+std::string OutputSetOwner(const std::string& out) {
+  std::set<std::string> owners;
+  // Each file's mark of its run: the dataset path, or the image size (752 x 480 AprilGrid
+  // set, 640 x 480 checkerboard set).
+  const std::vector<std::array<std::string, 3>> marks = {
+      {"results.json", "/stereo_aprilgrid", "/stereo_checkerboard"},
+      {"report.html", "/stereo_aprilgrid", "/stereo_checkerboard"},
+      {"camchain.yaml", "[752, 480]", "[640, 480]"},
+      {"stereo_cam0_cam1.yaml", "image_width: 752", "image_width: 640"}};
+  for (const auto& [f, april_mark, checker_mark] : marks) {
+    if (!fs::exists(out + "/" + f)) return "incomplete: no " + f;
+    const std::string text = ReadFileToString(out + "/" + f);
+    const bool april = Contains(text, april_mark);
+    const bool checker = Contains(text, checker_mark);
+    if (april == checker) return "unclear: " + f;
+    owners.insert(april ? "stereo_aprilgrid" : "stereo_checkerboard");
+  }
+  return owners.size() == 1 ? *owners.begin() : "mixed";
+}
+
+// Defect 4: interrupting a run at any moment leaves OUTDIR with the earlier run's set or
+// the new one, complete, and no temporary anywhere (OUTDIR, beside it, $TMPDIR).
+TEST(RoundTwo, OutputSetIsAllOrNothingWhenInterrupted) {
+  const std::string base = testing::MakeTempDir("r2_interrupt");
+  const std::string out = base + "/out", tmp = base + "/tmp";
+  fs::create_directories(tmp);
+  testing::WriteTextFile(out + "/notes.txt", "mine\n");
+  struct stat before, after;
+  ASSERT_EQ(::stat(out.c_str(), &before), 0);
+  ASSERT_EQ(RunBinary({testing::TestImages(kSet), "--out", out}, tmp, -1, 0), 0);
+  ASSERT_EQ(OutputSetOwner(out), "stereo_aprilgrid");
+  ASSERT_EQ(::stat(out.c_str(), &after), 0);
+  EXPECT_NE(before.st_ino, after.st_ino) << "the set was written file by file, not swapped in";
+  int interrupted = 0, finished = 0;
+  const std::string other = testing::TestImages("stereo_checkerboard");
+  for (int delay = 0; delay <= 800; delay += 25) {
+    const int sig = delay % 50 == 0 ? SIGINT : SIGTERM;
+    const int status = RunBinary({other, "--out", out}, tmp, delay, sig);
+    if (status == 0) {
+      ++finished;
+    } else {
+      // 128 + sig from rigcal's handler; 256 + sig when the signal came before the process
+      // reached rigcal's code (the default action, nothing started).
+      EXPECT_TRUE(status == 128 + sig || status == 256 + sig)
+          << "status " << status << " after a signal at " << delay << " ms";
+      interrupted += status == 128 + sig;
+    }
+    const std::string owner = OutputSetOwner(out);
+    EXPECT_TRUE(owner == "stereo_aprilgrid" || owner == "stereo_checkerboard")
+        << owner << " after a signal at " << delay << " ms";
+    EXPECT_TRUE(fs::exists(out + "/notes.txt"));
+    for (const auto& e : fs::directory_iterator(out)) {
+      EXPECT_FALSE(Contains(e.path().filename().string(), ".tmp.")) << e.path();
+    }
+    for (const auto& e : fs::directory_iterator(base)) {
+      EXPECT_FALSE(Contains(e.path().filename().string(), ".rigcal-")) << e.path();
+    }
+    EXPECT_TRUE(fs::is_empty(tmp)) << "temporaries left in $TMPDIR at " << delay << " ms";
+    // Back to the first set for the next round.
+    if (OutputSetOwner(out) != "stereo_aprilgrid") {
+      ASSERT_EQ(RunBinary({testing::TestImages(kSet), "--out", out}, tmp, -1, 0), 0);
+    }
+  }
+  EXPECT_GE(interrupted, 5);
+  EXPECT_GT(finished, 0);
+  std::printf("interrupted %d runs, %d finished first\n", interrupted, finished);
+}
+
+// Defect 4: two runs into one OUTDIR: the second stops at once, naming the first.
+TEST(RoundTwo, SecondRunIntoALockedOutdirIsExit2) {
+  const std::string out = testing::MakeTempDir("r2_locked") + "/out";
+  fs::create_directories(out);
+  const int fd = ::open(out.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const Outcome r = RunCalibrate({testing::TestImages(kSet), "--out", out});
+  ::close(fd);
+  ExpectBadInput(r, "--out", "is in use by another rigcal run (pid " + std::to_string(getpid()));
+  EXPECT_TRUE(fs::is_empty(out));
+  // Released: the run goes through.
+  EXPECT_EQ(RunCalibrate({testing::TestImages(kSet), "--out", out}).status, 0);
 }
 
 // Defect 7: the output written into the input.
