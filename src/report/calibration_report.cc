@@ -67,6 +67,13 @@ std::vector<std::string> CalibrationReport::Refusals() const {
   }
   for (const PairReport& p : pairs) {
     if (p.recommended || p.intrinsics_untrusted) continue;  // the camera line says why
+    bool any_ok = false;
+    for (const ModelReport& m : p.models) any_ok |= m.status == ModelStatus::kOk;
+    if (any_ok) {  // a model was requested that the data do not support
+      why.push_back(cameras.at(p.camera_a).name + " -> " + cameras.at(p.camera_b).name + ": " +
+                    p.recommendation);
+      continue;
+    }
     std::string s = "no model of " + cameras.at(p.camera_a).name + " -> " +
                     cameras.at(p.camera_b).name + " is usable:";
     std::string cause;

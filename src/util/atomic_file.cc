@@ -221,14 +221,20 @@ bool CommitOutputSet(const std::string& dir,
     if (::stat(folder.c_str(), &st) == 0) ::chmod(staging.c_str(), st.st_mode & 07777);
     bool ok = LinkTree(folder, staging, skip, true, &created);
     int error = 0;
+    std::string failed;
     for (size_t i = 0; ok && i < files.size(); ++i) {
       const std::string path = (fs::path(staging) / files[i].first).string();
       ok = WriteNewFile(path, files[i].second, &error);
-      if (ok) created.emplace_back(path, RegisterCleanup(path));
+      if (ok) {
+        created.emplace_back(path, RegisterCleanup(path));
+      } else {
+        created.emplace_back(path, RegisterCleanup(path));  // may exist, partly written
+        failed = files[i].first;
+      }
     }
-    if (!ok && (error == ENOSPC || error == EDQUOT || error == EFBIG)) {
+    if (!ok && !failed.empty() && (error == ENOSPC || error == EDQUOT || error == EFBIG)) {
       discard();
-      throw InputError((folder / files.front().first).string(), "",
+      throw InputError((folder / failed).string(), "",
                        std::string("cannot write output file (") + std::strerror(error) +
                            "); free disk space or choose another --out folder");
     }

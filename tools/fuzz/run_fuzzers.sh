@@ -13,7 +13,7 @@ cd "$(dirname "$0")/../.."
 seconds="${1:-60}"
 [ $# -gt 0 ] && shift
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_target_yaml fuzz_camchain_yaml fuzz_scene_yaml fuzz_observations_csv fuzz_image_detect)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_target_yaml fuzz_camchain_yaml fuzz_scene_yaml fuzz_observations_csv fuzz_image_detect fuzz_calibrate)
 jobs="${RIGCAL_JOBS:-2}"
 
 generator=()
@@ -37,6 +37,9 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus" "$findings"
   max_len=4096
   [ "$name" = image_detect ] && max_len=100000
+  # Multi-frame observation files (a frame of a 6x6 AprilGrid is about 9 KB of rows).
+  [ "$name" = observations_csv ] && max_len=65536
+  [ "$name" = calibrate ] && max_len=65536
   dict=()
   [ -f "tools/fuzz/$name.dict" ] && dict=(-dict="tools/fuzz/$name.dict")
   log="build-fuzz/$target.log"
