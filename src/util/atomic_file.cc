@@ -45,6 +45,22 @@ void RemoveTemporary(const std::string& tmp_path) {
   ForgetTemporary(tmp_path);
 }
 
+// Writes all of `content` to `fd` (retrying short writes and EINTR); false with errno set.
+bool WriteAll(int fd, const std::string& content) {
+  const char* data = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
 // Writes `content` to a new temporary file next to `path`, flushed to disk
 // and made 0644; returns its name. On failure nothing is left behind.
 std::string WriteTemporary(const std::string& path, const std::string& content) {
@@ -65,17 +81,7 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
     throw InputError(path, "", std::string(what) + " (" + std::strerror(err) +
                                    "); free disk space or choose another --out folder");
   };
-  const char* data = content.data();
-  size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write output file");
-    }
-    data += n;
-    left -= static_cast<size_t>(n);
-  }
+  if (!WriteAll(fd, content)) fail("cannot write output file");
   if (::fsync(fd) != 0) fail("cannot flush output file");
   // mkstemp creates 0600; results are meant to be shared like any other file.
   ::fchmod(fd, 0644);
@@ -134,18 +140,10 @@ bool WriteNewFile(const std::string& path, const std::string& content, int* erro
     *error = errno;
     return false;
   }
-  const char* data = content.data();
-  size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      *error = errno;
-      ::close(fd);
-      return false;
-    }
-    data += n;
-    left -= static_cast<size_t>(n);
+  if (!WriteAll(fd, content)) {
+    *error = errno;
+    ::close(fd);
+    return false;
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     *error = errno;
