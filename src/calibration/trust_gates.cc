@@ -169,11 +169,9 @@ IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixX
       min_tx = std::min(min_tx, tx), max_tx = std::max(max_tx, tx);
       min_ty = std::min(min_ty, ty), max_ty = std::max(max_ty, ty);
       for (const CornerObservation& c : b.corners) {
-        const int i = static_cast<int>(c.pixel.x() / w * kCoverageCols);
-        const int j = static_cast<int>(c.pixel.y() / h * kCoverageRows);
-        if (i >= 0 && i < kCoverageCols && j >= 0 && j < kCoverageRows) {
-          cell[j * kCoverageCols + i] = true;
-        }
+        const double x = c.pixel.x() / w * kCoverageCols, y = c.pixel.y() / h * kCoverageRows;
+        if (!(x >= 0.0 && x < kCoverageCols && y >= 0.0 && y < kCoverageRows)) continue;
+        cell[static_cast<int>(y) * kCoverageCols + static_cast<int>(x)] = true;
       }
     }
   }
