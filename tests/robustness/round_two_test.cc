@@ -506,25 +506,28 @@ TEST(RoundTwo, ReadOnlyOutputNamesTheFolder) {
 // Defect 11: an unreadable target.yaml says "permission denied". Root reads everything, so
 // as root the run is made as the unprivileged user `nobody` (skipped where that cannot be).
 TEST(RoundTwo, UnreadableTargetSaysPermissionDenied) {
+  // Everything world-readable but the target: a copy of the set in a /tmp folder.
   const std::string dir = "/tmp/rigcal_r2_unreadable_target";
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::permissions(dir, fs::perms::all);
+  fs::create_directories(dir + "/data");
+  fs::copy(testing::TestImages(kSet) + "/cam0", dir + "/data/cam0", fs::copy_options::recursive);
+  fs::copy(testing::TestImages(kSet) + "/cam1", dir + "/data/cam1", fs::copy_options::recursive);
+  std::system(("chmod -R a+rwX '" + dir + "'").c_str());
   const std::string target = dir + "/target.yaml";
   testing::WriteTextFile(target, ReadFileToString(testing::TestImages(kSet) + "/target.yaml"));
   fs::permissions(target, fs::perms::none);
-  std::string command = "'" + std::string(RIGCAL_BINARY_DIR) + "/rigcal' calibrate '" +
-                        testing::TestImages(kSet) + "' --target '" + target + "' --out '" + dir +
-                        "/out' 2> '" + dir + "/err.txt' > /dev/null";
+  const std::string binary = std::string(RIGCAL_BINARY_DIR) + "/rigcal";
+  std::string command = "'" + binary + "' calibrate '" + dir + "/data' --target '" + target +
+                        "' --out '" + dir + "/out' 2> '" + dir + "/err.txt' > /dev/null";
   if (geteuid() == 0) {
     if (std::system("command -v runuser > /dev/null 2>&1") != 0) GTEST_SKIP() << "no runuser";
+    if (std::system(("runuser -u nobody -- test -x '" + binary + "'").c_str()) != 0) {
+      GTEST_SKIP() << "the unprivileged user cannot run " << binary;
+    }
     command = "runuser -u nobody -- sh -c \"" + command + "\"";
   }
   const int raw = std::system(command.c_str());
   const std::string err = ReadFileToString(dir + "/err.txt");
-  if (err.find("Permission denied") != std::string::npos && err.find("rigcal") == std::string::npos) {
-    GTEST_SKIP() << "the unprivileged user cannot run the build's binary here: " << err;
-  }
   EXPECT_EQ(WEXITSTATUS(raw), 2) << err;
   EXPECT_TRUE(Contains(err, "permission denied")) << err;
   EXPECT_TRUE(Contains(err, target)) << err;
