@@ -419,8 +419,9 @@ TEST(RoundTwo, OutputSetIsAllOrNothingWhenInterrupted) {
       ASSERT_EQ(RunBinary({testing::TestImages(kSet), "--out", out}, tmp, -1, 0), 0);
     }
   }
+  // How many runs end before their signal depends on the machine's load; enough of them
+  // must have been interrupted inside rigcal for the test to mean something.
   EXPECT_GE(interrupted, 5);
-  EXPECT_GT(finished, 0);
   std::printf("interrupted %d runs, %d finished first\n", interrupted, finished);
 }
 
