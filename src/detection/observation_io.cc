@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <unordered_map>
@@ -79,12 +80,24 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
   struct BoardRows {
     BoardObservation observation;
     std::unordered_set<int> corner_ids;
+    std::vector<int> lines;  // of each corner, for messages
   };
   std::vector<std::string> frame_order;
   std::unordered_map<std::string, std::map<int, BoardRows>> data;
   long long rows = 0;
   auto fail = [&](const std::string& what) {
     throw InputError(source_name, "line " + std::to_string(line_no), what);
+  };
+  // A pixel must lie in the image (checked at the end, against the file's last
+  // `# image_size:` line, wherever it stands).
+  const auto check_pixel = [&](const Eigen::Vector2d& p) {
+    if (!(p.x() >= -0.5 && p.x() <= cam.width - 0.5 && p.y() >= -0.5 &&
+          p.y() <= cam.height - 0.5)) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "pixel (%.10g, %.10g)", p.x(), p.y());
+      fail(std::string(buf) + " lies outside the " + std::to_string(cam.width) + "x" +
+           std::to_string(cam.height) + " image; remove the row or fix the detector's output");
+    }
   };
   while (std::getline(in, line)) {
     ++line_no;
@@ -151,13 +164,7 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
     c.point_in_board = Eigen::Vector3d(number(5, "x"), number(6, "y"), number(7, "z"));
     c.sigma_px = with_sigma ? number(8, "sigma_px") : kDefaultCornerSigmaPx;
     if (!(c.sigma_px > 0)) fail("sigma_px must be > 0, got '" + cells[8] + "'");
-    if (cam.width > 0 && cam.height > 0 &&
-        !(c.pixel.x() >= -0.5 && c.pixel.x() <= cam.width - 0.5 && c.pixel.y() >= -0.5 &&
-          c.pixel.y() <= cam.height - 0.5)) {
-      fail("pixel (" + cells[3] + ", " + cells[4] + ") lies outside the " +
-           std::to_string(cam.width) + "x" + std::to_string(cam.height) +
-           " image; remove the row or fix the detector's output");
-    }
+
     auto [frame_it, new_frame] = data.try_emplace(cells[0]);
     if (new_frame) frame_order.push_back(cells[0]);
     BoardRows& b = frame_it->second[board];
@@ -167,9 +174,21 @@ CameraObservations ParseObservationsCsv(const std::string& csv_text, const std::
            " repeated in frame " + cells[0]);
     }
     b.observation.corners.push_back(c);
+    b.lines.push_back(line_no);
   }
   if (!header_seen) {
     throw InputError(source_name, "", std::string("no header line '") + kHeader + "' found");
+  }
+  if (cam.width > 0 && cam.height > 0) {
+    for (const std::string& id : frame_order) {
+      for (const auto& [board_id, rows_of_board] : data[id]) {
+        const std::vector<CornerObservation>& corners = rows_of_board.observation.corners;
+        for (size_t k = 0; k < corners.size(); ++k) {
+          line_no = rows_of_board.lines[k];
+          check_pixel(corners[k].pixel);
+        }
+      }
+    }
   }
   for (const auto& id : frame_order) {
     FrameObservations f;
