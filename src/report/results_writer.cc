@@ -203,7 +203,9 @@ std::string ResultsJsonString(const CalibrationReport& report) {
   j["calibration_written"] = refusals.empty();
   j["refusals"] = refusals;
   j["warnings"] = report.warnings;
-  return j.dump(2) + "\n";
+  // Frame ids come from file names and CSVs: bytes that are not UTF-8 are written as U+FFFD
+  // instead of making the whole file fail.
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 Camchain CamchainFromReport(const CalibrationReport& report) {

@@ -440,6 +440,22 @@ TEST(RoundTwo, SecondRunIntoALockedOutdirIsExit2) {
   EXPECT_EQ(RunCalibrate({testing::TestImages(kSet), "--out", out}).status, 0);
 }
 
+// Found by fuzz_calibrate: a frame id with bytes that are not UTF-8 (file names and CSVs
+// may hold any bytes) made results.json's serialiser throw: an internal error.
+TEST(RoundTwo, FrameIdsThatAreNotUtf8AreWritten) {
+  const std::string obs = Observations("r2_not_utf8");
+  CameraObservations cam0 = ReadObservationsCsv(obs + "/cam0.csv");
+  cam0.frames[0].frame_id = "\xff\xfe" + cam0.frames[0].frame_id;
+  WriteObservationsCsv(obs + "/cam0.csv", cam0);
+  const std::string out = obs + "/../out";
+  const Outcome r = RunCalibrate({"--observations", obs, "--target",
+                                  testing::TestImages(kSet) + "/target.yaml", "--out", out});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(Contains(r.err, "internal error")) << r.err;
+  EXPECT_TRUE(Contains(ReadFileToString(out + "/results.json"), "\xef\xbf\xbd"))  // U+FFFD
+      << "the frame id was not written with a replacement character";
+}
+
 // Defect 7: the output written into the input.
 TEST(RoundTwo, OutputIntoTheDatasetIsExit2) {
   const std::string data = CopyDataset(kSet, "r2_out_in_data");

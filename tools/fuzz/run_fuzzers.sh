@@ -28,6 +28,9 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 # default, 2^30, would let a 20-byte PGM header ask for 1 GB: over -rss_limit_mb).
 export OPENCV_IO_MAX_IMAGE_PIXELS=4000000
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# fontconfig and libltdl keep process-lifetime globals once the report's plots load them
+# (fuzz_calibrate): the same suppressions as tools/sanitize.sh.
+export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 failed=0
 summary=""
 for target in "${targets[@]}"; do
