@@ -1,4 +1,4 @@
-# Modules in layering order (STYLE.md): each links only the ones above it.
+# Modules in layering order (README, "Source layout"): each links only the ones above it.
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)

@@ -214,7 +214,6 @@ void Diagnose(const TargetSet& targets, const PairCamera& a, const PairCamera& b
   if (m->model == 'B') {
     const CameraBoardPoses& pa = *a.poses;
     const CameraBoardPoses& pb = *b.poses;
-    std::map<int, int> count;
     std::vector<std::string> ids;
     // The board pair Model B used: the different boards with the most common frames.
     int best_p = -1, best_q = -1;

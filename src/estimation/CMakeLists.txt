@@ -1,4 +1,5 @@
-# Extrinsic estimators for Models A, B and C. No OpenCV here (STYLE.md layering).
+# Extrinsic estimators for Models A, B and C. No OpenCV here: estimation works on
+# poses and covariances only (README, "Source layout").
 rigcal_add_library(estimation
   SRCS
     measurements.cc

@@ -1,5 +1,5 @@
 // `rigcal calibrate` on damaged copies of the shipped datasets (issue 10):
-// every case ends in the documented exit status (CONVENTIONS.md) with one
+// every case ends in the documented exit status (README, "Exit status") with one
 // error line that names the file and the fix, and nothing in OUTDIR on
 // status 2; unreadable images are skipped with a warning naming them.
 #include <sys/mount.h>

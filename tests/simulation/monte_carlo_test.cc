@@ -147,13 +147,13 @@ TEST_F(RandomAxesSweep, TableIPredictionInCsv) {
       EXPECT_NEAR(row.table1_sigma_xi_norm / row.table1_mean_sigma_xi_norm, 1.0, 1e-6);
     }
   }
-  // Eq. 21 drops the direction noise: with isotropic noise it is sqrt(3) too low (FINDINGS.md).
+  // Eq. 21 drops the direction noise: with isotropic noise it is sqrt(3) too low (README, "rigcal simulate").
   const double a = result_->Row(4, MlModel::kA).sqrt_crb_xi_norm /
                    result_->Row(4, MlModel::kA).table1_mean_sigma_xi_norm;
   EXPECT_NEAR(a, std::sqrt(3.0), 0.1);
 }
 
-// Axes perpendicular to xi: the paper's Fig. 4 claims come back (FINDINGS.md).
+// Axes perpendicular to xi: the paper's Fig. 4 claims come back (README, "rigcal simulate").
 TEST(PerpendicularAxes, ReproducesThePapersClaims) {
   SimulationOptions o;
   o.scenario.axes = RotationAxes::kPerpendicular;

@@ -4,7 +4,7 @@
 //   Model C: rigcal ML and Park-Martin closed form vs cv::calibrateHandEye's five methods.
 //     OpenCV forms equations from ALL pairs of the absolute poses it is given, so it is fed a
 //     "star": gripper2base_0 = I, gripper2base_k = M_a,k and target2cam_0 = I,
-//     target2cam_k = M_b,k^-1, whose pairs (0, k) are exactly our motions (FINDINGS.md).
+//     target2cam_k = M_b,k^-1, whose pairs (0, k) are exactly our motions (README, "rigcal simulate").
 //     OpenCV 4.6's Tsai, Horaud and Daniilidis have a quaternion sign bug (opencv#24871,
 //     fixed by PR #24897 after 4.6) and break down for large rotations.
 //   Model B: rigcal ML and closed form vs cv::calibrateRobotWorldHandEye (Shah, Li), with

@@ -1,7 +1,7 @@
 // Planar calibration targets: AprilGrids and checkerboards, their corner ids
 // and the corners' 3D coordinates in the board frame.
 //
-// Board frame and ids (CONVENTIONS.md, Kalibr-compatible), all lengths in
+// Board frame and ids (README, "target.yaml"; Kalibr-compatible), all lengths in
 // metres, every point has z = 0:
 //  - AprilGrid: tag id = tag_id_offset + row * tag_cols + col, tag 0 at the
 //    bottom-left. The origin is the bottom-left outer corner of tag 0, x runs

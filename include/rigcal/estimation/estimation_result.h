@@ -18,7 +18,7 @@ enum class EstimationStatus {
                   // solver failed; see message
 };
 
-// "ok", "unobservable" or "failed" (the strings of results.json, CONVENTIONS.md).
+// "ok", "unobservable" or "failed" (the strings of results.json, README, "Conventions").
 const char* EstimationStatusName(EstimationStatus status);
 
 // How well the data determines the unknowns, from the Fisher information at the estimate.

@@ -1,5 +1,5 @@
 // Measurements consumed by the extrinsic estimators of Models A, B and C
-// (CONVENTIONS.md; the paper's Section III).
+// (README, "Conventions"; the paper's Section III).
 //
 // Every measured transform carries a 6x6 covariance over the tangent vector
 // [omega; v] (radians, then metres) of a LEFT perturbation:

@@ -1,4 +1,4 @@
-// Rigid transforms (SE(3)) with the frame naming of CONVENTIONS.md:
+// Rigid transforms (SE(3)) with the frame naming of README, "Conventions":
 //   T_a_b maps a point in frame b into frame a, p_a = T_a_b * p_b,
 //   T_a_c = T_a_b * T_b_c,  T_b_a = T_a_b.Inverse().
 //

@@ -3,7 +3,7 @@
 // with the LEFT perturbation of rigid3.h:  Plus(T, delta) = ExpSE3(delta) * T,
 // delta = [omega; v]. Because of that choice, a covariance that Ceres computes
 // in the tangent space (ceres::Covariance::GetCovarianceBlockInTangentSpace)
-// is directly the 6x6 covariance of CONVENTIONS.md.
+// is directly the 6x6 covariance of README, "Conventions".
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// Reading and writing Kalibr camchain.yaml files (CONVENTIONS.md):
+// Reading and writing Kalibr camchain.yaml files (README, "Conventions"):
 //
 //   cam0:
 //     camera_model: pinhole

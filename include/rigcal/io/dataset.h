@@ -1,4 +1,4 @@
-// Discovery of a dataset folder's cameras and frames (CONVENTIONS.md,
+// Discovery of a dataset folder's cameras and frames (README, "Conventions",
 // "Dataset folder"). Only names are looked at; images are not opened, so an
 // unreadable image is found here and reported later by whoever decodes it.
 //

@@ -1,4 +1,4 @@
-// Reading and writing target.yaml (CONVENTIONS.md, Kalibr-compatible).
+// Reading and writing target.yaml (README, "Conventions", Kalibr-compatible).
 //
 // Accepted forms:
 //  1. One target, Kalibr keys:

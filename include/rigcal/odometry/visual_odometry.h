@@ -2,7 +2,7 @@
 // an image sequence of a textured scene, and its relative motions with
 // covariances for Model C (AX=XB) when the camera sees no board.
 //
-// Frames and units (CONVENTIONS.md):
+// Frames and units (README, "Conventions"):
 //  - World frame w = the camera frame at the first initialisation frame
 //    (stats.init_from): T_world_cam of that frame is the identity.
 //  - VO unit: the distance between the camera centres of the two

@@ -9,7 +9,7 @@
 // covariance transported (covariance_propagation.h).
 //
 // Covariance: over the tangent [omega; v] (radians, then metres) of a LEFT
-// perturbation, T_cam_board = ExpSE3(delta) * T^_cam_board (CONVENTIONS.md),
+// perturbation, T_cam_board = ExpSE3(delta) * T^_cam_board (README, "Conventions"),
 // i.e. delta is expressed in the camera frame. First order:
 //   cov = (sum_i J_i^T W_i J_i)^-1,  J_i = d r_i / d delta = Dpi(p_i) [ -hat(p_i)  I ],
 // p_i = T^_cam_board * point_in_board, W_i = I / sigma_i^2 with the pixel noise sigma_i

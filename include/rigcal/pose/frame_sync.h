@@ -1,5 +1,5 @@
 // Frame synchronisation across cameras by frame id (the image stem,
-// CONVENTIONS.md), and pairing of two cameras' board poses by frame for the
+// README, "Conventions"), and pairing of two cameras' board poses by frame for the
 // estimators (estimation/measurements.h).
 #pragma once
 

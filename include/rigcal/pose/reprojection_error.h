@@ -12,7 +12,7 @@
 //                                  (Eigen quaternion order, then metres), the
 //                                  block of geometry/se3_manifold.h; use
 //                                  Se3LeftManifold so that Ceres' tangent is the
-//                                  left perturbation [omega; v] of CONVENTIONS.md.
+//                                  left perturbation [omega; v] of README, "Conventions".
 // When the point falls behind the camera (z <= 0) the functor returns false and
 // Ceres rejects the step.
 #pragma once

@@ -10,7 +10,7 @@
 //    a bit is tag_size / 10. Viewed with the board upright (tag 0 at the
 //    bottom-left), every tag reads as apriltag's canonical image of its id
 //    (apriltag_to_image(): bit row 0 at the top); checked on the real EuRoC
-//    image in ../shared/data. Black squares of edge tag_spacing * tag_size fill
+//    image of the EuRoC calibration sequence. Black squares of edge tag_spacing * tag_size fill
 //    the gaps at every tag corner, including the board's outer corners.
 //  - kAprilTag (AprilGrid): the standard tag36h11 layout that stock apriltag 3
 //    detects: 1-bit black border (a bit is tag_size / 8), no corner squares.

@@ -1,4 +1,4 @@
-// Renders a scene into a dataset folder (CONVENTIONS.md layout) with its
+// Renders a scene into a dataset folder (README, "Conventions" layout) with its
 // ground truth:
 //
 //   OUT/target.yaml                     the scene's boards (tagBorderBits: 1 for apriltag flavour)

@@ -6,7 +6,7 @@
 //                                  #   camchain.yaml content inline (cam0: ..., cam1: ...);
 //                                  #   every camera n >= 1 needs T_cn_cnm1. Rig frame = cam0.
 //   target: target.yaml            # path relative to the scene file, or the
-//                                  #   target.yaml content inline (CONVENTIONS.md)
+//                                  #   target.yaml content inline (README, "Conventions")
 //   boards:                        # one entry per board of the target, by board id
 //     - id: 0
 //       T_world_board: {rotation: [rx, ry, rz], translation: [x, y, z]}

@@ -5,7 +5,7 @@
 // Frames: pair i relates camera a = cam(i) and camera b = cam(i+1). The
 // estimators return T_a_b (maps points of camera b into camera a); files
 // written for users carry Kalibr's T_cn_cnm1 = T_b_a = T_a_b^-1
-// (CONVENTIONS.md), with the covariance transported accordingly.
+// (README, "Conventions"), with the covariance transported accordingly.
 #pragma once
 
 #include <limits>

@@ -1,4 +1,4 @@
-// Machine-readable outputs of `rigcal calibrate` (CONVENTIONS.md):
+// Machine-readable outputs of `rigcal calibrate` (README, "Conventions"):
 //  - results.json: cameras (intrinsics, reprojection RMS) and, per camera
 //    pair, every model's status, T (4x4, T_cn_cnm1), cov (6x6 over
 //    [omega; v] of a left perturbation of T_cn_cnm1, rad and m),

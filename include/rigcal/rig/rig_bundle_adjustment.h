@@ -4,7 +4,7 @@
 // cv::stereoCalibrate does for two cameras (Model A, AX=B), for any number of cameras, and with
 // several rigidly connected boards it is Model B (AX=YB) at pixel level.
 //
-// Frames and unknowns (CONVENTIONS.md naming, T_a_b maps points in b into a):
+// Frames and unknowns (README "Conventions" naming, T_a_b maps points in b into a):
 //   T_camk_cam0  per camera k >= 1: the extrinsics, camera 0's frame into camera k's
 //                (camchain.yaml's T_cn_cnm1 for k = 1; identity for k = 0, not estimated);
 //   T_cam0_ref   per frame (and per board with BoardTopology::kIndependent): the pose of the
@@ -22,7 +22,7 @@
 // not applied), marginalised over the board poses and, when free, over the intrinsics and the
 // board-to-board transforms (Schur complement; the same numbers as ceres::Covariance over the
 // Se3LeftManifold tangents, see the tests). Each transform's 6x6 covariance is over [omega; v]
-// of the LEFT perturbation T = ExpSE3(delta) * T_hat (rad, m), CONVENTIONS.md. With
+// of the LEFT perturbation T = ExpSE3(delta) * T_hat (rad, m), README, "Conventions". With
 // PixelNoiseModel::kResiduals the pixel sigma of each camera is estimated from its residuals, so
 // the covariance includes the measured scatter.
 #pragma once

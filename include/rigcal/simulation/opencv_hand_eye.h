@@ -5,7 +5,7 @@
 //  Model C, cv::calibrateHandEye (Tsai, Park, Horaud, Andreff, Daniilidis): OpenCV forms its
 //    equations from ALL pairs of the absolute poses it is given, so it gets a "star" whose pairs
 //    (0, k) are exactly the trial's motions: gripper2base_0 = I, gripper2base_k = M_a'a,k;
-//    target2cam_0 = I, target2cam_k = M_b'b,k^-1 (FINDINGS.md; fed an integrated trajectory its
+//    target2cam_0 = I, target2cam_k = M_b'b,k^-1 (README, "rigcal simulate"; fed an integrated trajectory its
 //    error grows 16-33x). Its gripper2cam output is T_a_b.
 //    OpenCV 4.6 (Debian 12) has a quaternion sign bug in Tsai, Horaud and Daniilidis
 //    (opencv/opencv#24871, fixed by PR #24897 after 4.6): they break down once rotations exceed

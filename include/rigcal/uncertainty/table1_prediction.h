@@ -25,7 +25,7 @@
 // poses where a formula vanishes dominate).
 //
 // The formulas omit correlations and, for A, the direction noise of the
-// translations (FINDINGS.md: with isotropic noise Eq. 21 is sqrt(3) too
+// translations (README, "rigcal simulate": with isotropic noise Eq. 21 is sqrt(3) too
 // low); the reporter shows them beside the estimator's own sigma.
 #pragma once
 

@@ -15,7 +15,7 @@
 
 namespace rigcal {
 
-// Process exit statuses of the rigcal command line (CONVENTIONS.md).
+// Process exit statuses of the rigcal command line (README, "Exit status").
 enum class ExitCode : int {
   kOk = 0,
   kInternalError = 1,  // a bug: an unexpected exception escaped

@@ -19,7 +19,7 @@
 //                                  quaternion order, then metres): the block of
 //                                  geometry/se3_manifold.h; with Se3LeftManifold Ceres'
 //                                  tangent is the left perturbation [omega; v] of
-//                                  CONVENTIONS.md.
+//                                  README, "Conventions".
 // When the point falls behind the camera (z <= 0) the functor returns false and Ceres rejects
 // the step.
 #pragma once
