@@ -11,6 +11,7 @@
 #include "planar_pnp.h"
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/parallel.h"
 
 namespace rigcal {
 namespace {
@@ -267,13 +268,15 @@ CameraBoardPoses EstimateBoardPoses(const Camera& camera, const CameraObservatio
                                     const BoardPoseOptions& options) {
   CameraBoardPoses result;
   result.camera_name = observations.camera_name;
+  std::vector<std::pair<const FrameObservations*, const BoardObservation*>> views;
   for (const FrameObservations& frame : observations.frames) {
-    for (const BoardObservation& board : frame.result.boards) {
-      BoardPose pose = EstimateBoardPose(camera, board, options);
-      pose.frame_id = frame.frame_id;
-      result.poses.push_back(std::move(pose));
-    }
+    for (const BoardObservation& board : frame.result.boards) views.emplace_back(&frame, &board);
   }
+  result.poses.resize(views.size());
+  ParallelFor(static_cast<int>(views.size()), options.num_threads, [&](int i) {
+    result.poses[i] = EstimateBoardPose(camera, *views[i].second, options);
+    result.poses[i].frame_id = views[i].first->frame_id;
+  });
   // Per board: flag the poses whose normal sign disagrees with the majority.
   std::map<int, int> sign_sum;
   for (const BoardPose& pose : result.poses) {

@@ -7,6 +7,7 @@
 
 #include "rigcal/render/coverage.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/parallel.h"
 #include "rigcal/util/random.h"
 
 namespace rigcal {
@@ -19,22 +20,6 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Runs body(i) for i in [0, n) on up to num_threads threads (static interleaving).
-template <typename Body>
-void ParallelFor(int n, int num_threads, const Body& body) {
-  num_threads = std::max(1, std::min(num_threads, n));
-  if (num_threads == 1) {
-    for (int i = 0; i < n; ++i) body(i);
-    return;
-  }
-  std::vector<std::thread> threads;
-  for (int t = 0; t < num_threads; ++t) {
-    threads.emplace_back([&, t] {
-      for (int i = t; i < n; i += num_threads) body(i);
-    });
-  }
-  for (auto& thread : threads) thread.join();
-}
 
 // Value noise on the integer lattice, trilinear with smoothstep weights, in
 // [0, 1): lattice values come from a 64K table of seeded uniforms indexed by

@@ -82,6 +82,8 @@ struct BoardPoseOptions {
   double max_rms_px = 3.0;
   // Levenberg-Marquardt iterations of the refinement, >= 1.
   int max_iterations = 50;
+  // Threads over the views in EstimateBoardPoses (0: all cores); the poses do not depend on it.
+  int num_threads = 1;
 
   // Throws InputError (field = the member's name) naming the value and the
   // broken constraint.
