@@ -7,6 +7,7 @@ rigcal_add_library(pose
     board_pose.cc
     frame_sync.cc
     intrinsics_calibration.cc
+    marginal_covariance.cc
     planar_pnp.cc
   DEPS rigcal_camera rigcal_detection rigcal_estimation rigcal_io rigcal_geometry rigcal_util
        Eigen3::Eigen Ceres::ceres

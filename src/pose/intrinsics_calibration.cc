@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 #include <opencv2/calib3d.hpp>
 
+#include "marginal_covariance.h"
 #include "planar_pnp.h"
 #include "rigcal/geometry/se3_manifold.h"
 #include "rigcal/pose/reprojection_error.h"
@@ -141,15 +142,19 @@ bool Adjust(const IntrinsicsCalibrationOptions& options, bool with_covariance, C
   }
   if (!with_covariance) return true;
   covariance->resize(0, 0);
-  ceres::Covariance::Options cov_options;
-  cov_options.algorithm_type = ceres::DENSE_SVD;
-  cov_options.num_threads = 1;
-  ceres::Covariance cov(cov_options);
-  const double* block = params;
-  std::vector<std::pair<const double*, const double*>> blocks = {{block, block}};
-  if (!cov.Compute(blocks, &problem)) return true;  // singular: no covariance
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(p, p);
-  if (!cov.GetCovarianceBlock(block, block, c.data())) return true;
+  // Covariance of the intrinsics alone, marginal over the views' poses: the Schur complement
+  // of the pose blocks in J^T J, accumulated view by view from the sparse Jacobian (linear in
+  // the views; a dense SVD of the whole Jacobian is cubic in them).
+  ceres::Problem::EvaluateOptions eval_options;
+  eval_options.parameter_blocks.push_back(params);
+  for (size_t k = 0; k < views->size(); ++k) eval_options.parameter_blocks.push_back(pose_block(k));
+  eval_options.num_threads = 1;
+  ceres::CRSMatrix jacobian;
+  if (!problem.Evaluate(eval_options, nullptr, nullptr, nullptr, &jacobian)) return true;
+  Eigen::MatrixXd c;
+  if (!internal::MarginalCovarianceOfFirstBlock(jacobian, static_cast<int>(p), 6, &c)) {
+    return true;  // singular: no covariance
+  }
   // Ceres' covariance is for unit-variance residuals: scale by the measured variance.
   const int dof = std::max(1, 2 * num_corners - static_cast<int>(p) -
                                   6 * static_cast<int>(views->size()));
