@@ -96,6 +96,37 @@ void BoardOdometryOptions::Check() const {
     s << min_rotation_rad << " must be in [0, pi)";
     throw InputError("", "BoardOdometryOptions.min_rotation_rad", s.str());
   }
+  if (max_frames != 0 && max_frames < 3) {
+    throw InputError("", "--model-c-max-frames",
+                     "is " + std::to_string(max_frames) +
+                         "; Model C needs at least 3 frames (0: all frames)");
+  }
+}
+
+std::vector<int> SelectFramesByRotation(const std::vector<Rigid3>& poses_a,
+                                        const std::vector<Rigid3>& poses_b, int max_frames) {
+  RIGCAL_CHECK(poses_b.empty() || poses_b.size() == poses_a.size());
+  const int n = static_cast<int>(poses_a.size());
+  std::vector<int> kept;
+  if (max_frames <= 0 || n <= max_frames) {
+    for (int i = 0; i < n; ++i) kept.push_back(i);
+    return kept;
+  }
+  std::vector<double> s(n, 0.0);
+  for (int i = 1; i < n; ++i) {
+    double step = PairAngle(poses_a, i - 1, i);
+    if (!poses_b.empty()) step = 0.5 * (step + PairAngle(poses_b, i - 1, i));
+    s[i] = s[i - 1] + step;
+  }
+  kept.push_back(0);
+  for (int k = 1, i = 1; k + 1 < max_frames && i < n - 1; ++k) {
+    const double target = s[n - 1] * k / (max_frames - 1);
+    while (i < n - 1 && s[i] < target) ++i;
+    if (i >= n - 1) break;
+    kept.push_back(i++);
+  }
+  kept.push_back(n - 1);
+  return kept;
 }
 
 std::vector<std::pair<int, int>> SelectMotionPairs(const std::vector<Rigid3>& poses_a,
@@ -215,6 +246,22 @@ ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const Camera
     poses_b.push_back(pose_b->BoardFromCam());
     rigid_a.push_back(poses_a.back().pose);
     rigid_b.push_back(poses_b.back().pose);
+  }
+  input.num_common_frames = static_cast<int>(input.frame_ids.size());
+  const std::vector<int> kept = SelectFramesByRotation(rigid_a, rigid_b, options.max_frames);
+  if (static_cast<int>(kept.size()) < input.num_common_frames) {
+    auto subset = [&kept](auto& v) {
+      std::remove_reference_t<decltype(v)> out;
+      for (int i : kept) out.push_back(v[i]);
+      v = std::move(out);
+    };
+    subset(input.frame_ids);
+    subset(common_a);
+    subset(common_b);
+    subset(poses_a);
+    subset(poses_b);
+    subset(rigid_a);
+    subset(rigid_b);
   }
   const auto pairs = SelectMotionPairs(rigid_a, rigid_b, options);
   auto joint_poses = [](const std::vector<const BoardPose*>& poses, const Eigen::MatrixXd& cov) {

@@ -115,6 +115,11 @@ Json ModelJson(const ModelReport& m) {
   j["status"] = ModelStatusName(m.status);
   if (!m.reason.empty()) j["reason"] = m.reason;
   j["num_measurements"] = m.num_measurements;
+  if (m.frames_available > 0) {
+    j["frames_used"] = m.frames_used;
+    j["frames_available"] = m.frames_available;
+    j["frame_selection"] = m.frame_selection;
+  }
   if (m.status == ModelStatus::kNotApplicable) return j;
   j["method"] = m.method;
   const EstimationResult& e = m.estimate;

@@ -49,6 +49,12 @@ struct BoardOdometryOptions {
   // kConsecutive this breaks the chain; with kLargeRotation edges below it
   // are not considered.
   double min_rotation_rad = 0.0;
+  // Model C over a long recording (MakeMotionPairs): at most this many frames are made into
+  // motions (0: all). The frames kept are spread evenly along the rig's accumulated rotation
+  // (SelectFramesByRotation), so near-duplicate video frames go first. The joint covariance
+  // of a camera's motions is dense in their number (correlated through shared frames and the
+  // intrinsics), so the estimator's cost grows with its cube: the budget bounds it.
+  int max_frames = 100;
 
   // Throws InputError (field = the member's name) for a value out of range.
   void Check() const;
@@ -70,6 +76,15 @@ struct CameraMotions {
 std::vector<std::pair<int, int>> SelectMotionPairs(const std::vector<Rigid3>& poses_a,
                                                    const std::vector<Rigid3>& poses_b,
                                                    const BoardOdometryOptions& options);
+
+// At most `max_frames` indices into `poses_a` (and `poses_b`, empty or of the same length), in
+// increasing order, evenly spaced along the accumulated rotation s(i) = sum over j < i of the
+// (mean over the cameras) rotation from frame j to j+1: the first and last frame, then for
+// each target s_k = k s(N-1) / (max_frames - 1) the first frame not yet kept with s(i) >= s_k.
+// Frames where the rig is still therefore share one slot. All indices when N <= max_frames or
+// max_frames <= 0. O(N).
+std::vector<int> SelectFramesByRotation(const std::vector<Rigid3>& poses_a,
+                                        const std::vector<Rigid3>& poses_b, int max_frames);
 
 // Motions of the frame pairs `pairs` (indices into `poses`, each
 // P(f) = T_board_cam with covariance) with their joint covariance D S D^T.
@@ -108,7 +123,8 @@ CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
 struct ModelCInput {
   std::vector<MotionPair> motions;
   MotionJointCovariance joint;
-  std::vector<std::string> frame_ids;
+  std::vector<std::string> frame_ids;  // the frames kept (see BoardOdometryOptions::max_frames)
+  int num_common_frames = 0;           // frames with both cameras' poses, before the budget
 };
 ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
                             int board_b,

@@ -71,6 +71,12 @@ struct ModelReport {
   std::vector<Camera> adjusted_cameras;
   std::vector<double> adjusted_rms_px;
   std::vector<Eigen::MatrixXd> adjusted_intrinsics_cov;
+  // Frames the measurements were made from, of the frames in which both cameras see the
+  // boards used (Model C keeps at most --model-c-max-frames); 0 when not counted. Why frames
+  // were left out, empty when all were used.
+  int frames_used = 0;
+  int frames_available = 0;
+  std::string frame_selection;
   // How the estimate was made, e.g. "pixel-level bundle adjustment".
   std::string method;
   // Model C with a camera on monocular visual odometry: the estimated scale of that
