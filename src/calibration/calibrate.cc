@@ -7,6 +7,8 @@
 #include "trust_gates.h"
 #include "rigcal/pose/frame_sync.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/parallel.h"
+#include "rigcal/util/progress.h"
 
 namespace rigcal {
 namespace {
@@ -193,6 +195,91 @@ PairReport RefusedPair(int a, int b, const std::string& why) {
   return pair;
 }
 
+// One camera's stage: its intrinsics (calibrated, or given and checked), board poses and,
+// for a camera on visual odometry, its odometry. Reads only its own camera.
+struct CameraStage {
+  CameraReport report;
+  CameraBoardPoses poses;
+  Eigen::MatrixXd intrinsics_cov;  // empty: given (exact) intrinsics
+  VisualOdometryResult vo;
+  std::vector<std::string> warnings;
+};
+
+CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOptions& options,
+                            int i, bool uses_vo) {
+  CameraStage st;
+  const CameraObservations& obs = input.cameras[i];
+  CameraReport cam;
+  cam.name = obs.camera_name;
+  cam.num_images = static_cast<int>(obs.frames.size());
+  if (uses_vo) {
+    cam.camera = GivenCamera(options, obs, i);
+    cam.intrinsics_given = true;
+    cam.intrinsics.status = IntrinsicsStatus::kGiven;
+    cam.odometry = "visual";
+    st.poses = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+    st.poses.camera_name = obs.camera_name;
+    const CalibrationInput::CameraImages& images = input.images[i];
+    st.vo = RunMonocularOdometry(cam.camera, images.frame_ids, images.paths,
+                                 options.visual_odometry_options);
+    cam.vo.status = VoStatusName(st.vo.status);
+    cam.vo.message = st.vo.message;
+    cam.vo.stats = st.vo.stats;
+    cam.vo.skipped_images = st.vo.skipped_images;
+    cam.reprojection_rms_px = st.vo.stats.reprojection_rms_px;
+    cam.num_frames_used = st.vo.stats.frames_localised;
+    st.report = std::move(cam);
+    return st;
+  }
+  if (options.intrinsics) {
+    cam.camera = GivenCamera(options, obs, i);
+    cam.intrinsics_given = true;
+    st.poses = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+    cam.intrinsics.status = IntrinsicsStatus::kGiven;
+    cam.intrinsics.rms_over_expected = internal::RmsOverExpected(obs, st.poses);
+    for (const BoardPose& p : st.poses.poses) {
+      if (!p.IsUsable()) {
+        cam.rejected_frames.push_back(p.frame_id + ": " + BoardPoseQualityName(p.quality) +
+                                      (p.message.empty() ? "" : " (" + p.message + ")"));
+      }
+    }
+  } else {
+    const CameraModelId model =
+        options.camera_models.size() == 1 ? options.camera_models[0] : options.camera_models[i];
+    const IntrinsicsCalibrationResult r =
+        CalibrateIntrinsics(model, obs, options.intrinsics_options);
+    if (!r.success) {
+      st.warnings.push_back(obs.camera_name + ": intrinsics calibration failed: " +
+                                r.message);
+      cam.camera = r.initial_camera;
+      if (cam.camera.width <= 0 ||
+          static_cast<int>(cam.camera.params.size()) != CameraModelNumParams(model)) {
+        cam.camera = PlaceholderCamera(model, obs);  // for the report only
+      }
+      cam.intrinsics.status = IntrinsicsStatus::kFailed;
+      cam.intrinsics.reasons.push_back(r.message);
+      st.report = std::move(cam);
+      return st;
+    }
+    cam.camera = r.camera;
+    st.intrinsics_cov = r.covariance;
+    const Eigen::VectorXd sd = r.StdDev();
+    cam.params_sigma.assign(sd.data(), sd.data() + sd.size());
+    for (const RejectedFrame& f : r.rejected) cam.rejected_frames.push_back(f.frame_id + ": " + f.reason);
+    // Board poses of every frame with the calibrated intrinsics (the
+    // rejected frames come out flagged and are not used).
+    st.poses = EstimateBoardPoses(cam.camera, obs, options.pose_options);
+    cam.intrinsics = internal::AssessIntrinsics(cam.camera, r.covariance, obs, st.poses);
+  }
+  st.poses.camera_name = obs.camera_name;
+  cam.reprojection_rms_px = st.poses.RmsPx();
+  cam.num_frames_used = st.poses.NumUsable();
+  for (const BoardPose& p : st.poses.poses) cam.num_corners += p.IsUsable() ? p.num_corners : 0;
+  FillPlotData(cam.camera, obs, st.poses, input.targets, &cam);
+  st.report = std::move(cam);
+  return st;
+}
+
 }  // namespace
 
 const char* OdometrySourceName(OdometrySource source) {
@@ -264,81 +351,28 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   report.warnings = input.warnings;
 
   const Clock::time_point t_intrinsics = Clock::now();
+  std::vector<CameraStage> stages(n);
+  std::vector<bool> uses_vo(n, false);
+  for (int i = 0; i < n; ++i) uses_vo[i] = UsesVisualOdometry(input, options, i);  // may throw
+  // Cameras in parallel, each camera's board poses on the threads left over.
+  const int threads = ResolveThreads(options.num_threads);
+  CalibrateOptions per_camera = options;
+  per_camera.pose_options.num_threads = std::max(1, threads / std::min(n, threads));
+  Progress camera_progress("calibrate", n, "cameras (intrinsics, board poses)",
+                           options.show_progress);
+  ParallelFor(n, threads, [&](int i) {
+    stages[i] = CalibrateCamera(input, per_camera, i, uses_vo[i]);
+    camera_progress.Tick();
+  });
   std::vector<CameraBoardPoses> poses(n);
   std::vector<Eigen::MatrixXd> intrinsics_cov(n);  // empty: given (exact) intrinsics
   std::vector<VisualOdometryResult> vo(n);
-  std::vector<bool> uses_vo(n, false);
   for (int i = 0; i < n; ++i) {
-    const CameraObservations& obs = input.cameras[i];
-    CameraReport cam;
-    cam.name = obs.camera_name;
-    cam.num_images = static_cast<int>(obs.frames.size());
-    uses_vo[i] = UsesVisualOdometry(input, options, i);
-    if (uses_vo[i]) {
-      cam.camera = GivenCamera(options, obs, i);
-      cam.intrinsics_given = true;
-      cam.intrinsics.status = IntrinsicsStatus::kGiven;
-      cam.odometry = "visual";
-      poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
-      poses[i].camera_name = obs.camera_name;
-      const CalibrationInput::CameraImages& images = input.images[i];
-      vo[i] = RunMonocularOdometry(cam.camera, images.frame_ids, images.paths,
-                                   options.visual_odometry_options);
-      cam.vo.status = VoStatusName(vo[i].status);
-      cam.vo.message = vo[i].message;
-      cam.vo.stats = vo[i].stats;
-      cam.vo.skipped_images = vo[i].skipped_images;
-      cam.reprojection_rms_px = vo[i].stats.reprojection_rms_px;
-      cam.num_frames_used = vo[i].stats.frames_localised;
-      report.cameras.push_back(cam);
-      continue;
-    }
-    if (options.intrinsics) {
-      cam.camera = GivenCamera(options, obs, i);
-      cam.intrinsics_given = true;
-      poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
-      cam.intrinsics.status = IntrinsicsStatus::kGiven;
-      cam.intrinsics.rms_over_expected = internal::RmsOverExpected(obs, poses[i]);
-      for (const BoardPose& p : poses[i].poses) {
-        if (!p.IsUsable()) {
-          cam.rejected_frames.push_back(p.frame_id + ": " + BoardPoseQualityName(p.quality) +
-                                        (p.message.empty() ? "" : " (" + p.message + ")"));
-        }
-      }
-    } else {
-      const CameraModelId model =
-          options.camera_models.size() == 1 ? options.camera_models[0] : options.camera_models[i];
-      const IntrinsicsCalibrationResult r =
-          CalibrateIntrinsics(model, obs, options.intrinsics_options);
-      if (!r.success) {
-        report.warnings.push_back(obs.camera_name + ": intrinsics calibration failed: " +
-                                  r.message);
-        cam.camera = r.initial_camera;
-        if (cam.camera.width <= 0 ||
-            static_cast<int>(cam.camera.params.size()) != CameraModelNumParams(model)) {
-          cam.camera = PlaceholderCamera(model, obs);  // for the report only
-        }
-        cam.intrinsics.status = IntrinsicsStatus::kFailed;
-        cam.intrinsics.reasons.push_back(r.message);
-        report.cameras.push_back(cam);
-        continue;
-      }
-      cam.camera = r.camera;
-      intrinsics_cov[i] = r.covariance;
-      const Eigen::VectorXd sd = r.StdDev();
-      cam.params_sigma.assign(sd.data(), sd.data() + sd.size());
-      for (const RejectedFrame& f : r.rejected) cam.rejected_frames.push_back(f.frame_id + ": " + f.reason);
-      // Board poses of every frame with the calibrated intrinsics (the
-      // rejected frames come out flagged and are not used).
-      poses[i] = EstimateBoardPoses(cam.camera, obs, options.pose_options);
-      cam.intrinsics = internal::AssessIntrinsics(cam.camera, r.covariance, obs, poses[i]);
-    }
-    poses[i].camera_name = obs.camera_name;
-    cam.reprojection_rms_px = poses[i].RmsPx();
-    cam.num_frames_used = poses[i].NumUsable();
-    for (const BoardPose& p : poses[i].poses) cam.num_corners += p.IsUsable() ? p.num_corners : 0;
-    FillPlotData(cam.camera, obs, poses[i], input.targets, &cam);
-    report.cameras.push_back(cam);
+    report.cameras.push_back(std::move(stages[i].report));
+    for (std::string& w : stages[i].warnings) report.warnings.push_back(std::move(w));
+    poses[i] = std::move(stages[i].poses);
+    intrinsics_cov[i] = std::move(stages[i].intrinsics_cov);
+    vo[i] = std::move(stages[i].vo);
   }
   report.times.intrinsics_s = SecondsSince(t_intrinsics);
 
@@ -353,13 +387,19 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
     pair_cameras[i].intrinsics_given = report.cameras[i].intrinsics_given;
     pair_cameras[i].vo = uses_vo[i] ? &vo[i] : nullptr;
   }
-  for (int i = 0; i + 1 < n; ++i) {
+  // Pairs in parallel (and, inside a pair, its models).
+  report.pairs.resize(n - 1);
+  Progress model_progress("calibrate", 3 * (n - 1), "models (A, B, C per camera pair)",
+                          options.show_progress);
+  ParallelFor(n - 1, threads, [&](int i) {
     const std::string untrusted = UntrustedIntrinsics(report, i, i + 1);
-    report.pairs.push_back(
+    for (int k = 0; k < 3 && !untrusted.empty(); ++k) model_progress.Tick();
+    report.pairs[i] =
         untrusted.empty()
-            ? internal::CalibratePair(input.targets, pair_cameras[i], pair_cameras[i + 1], options)
-            : RefusedPair(i, i + 1, untrusted));
-  }
+            ? internal::CalibratePair(input.targets, pair_cameras[i], pair_cameras[i + 1], options,
+                                      &model_progress)
+            : RefusedPair(i, i + 1, untrusted);
+  });
   AdoptAdjustedIntrinsics(&report);
   report.times.extrinsics_s = SecondsSince(t_extrinsics);
   return report;

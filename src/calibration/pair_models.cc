@@ -15,6 +15,7 @@
 #include "rigcal/pose/frame_sync.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
 #include "rigcal/uncertainty/table1_prediction.h"
+#include "rigcal/util/parallel.h"
 
 namespace rigcal::internal {
 namespace {
@@ -233,6 +234,15 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
   const ModelCInput in = MakeMotionPairs(a, best_p, b, best_q, options.odometry_options,
                                          ca.intrinsics_cov, cb.intrinsics_cov);
   m.num_measurements = static_cast<int>(in.motions.size());
+  m.frames_used = static_cast<int>(in.frame_ids.size());
+  m.frames_available = in.num_common_frames;
+  if (m.frames_used < m.frames_available) {
+    m.frame_selection = std::to_string(m.frames_used) + " of " +
+                        std::to_string(m.frames_available) +
+                        " frames, spread evenly over the rig's accumulated rotation (near-"
+                        "duplicate frames dropped first; the budget is --model-c-max-frames " +
+                        std::to_string(options.odometry_options.max_frames) + ")";
+  }
   for (const MotionPair& mp : in.motions) m.theta.push_back(RotationAngle(mp.a.pose));
   if (m.num_measurements < kMinMotions) {
     m.status = ModelStatus::kNotApplicable;
@@ -272,23 +282,29 @@ void ListRejected(const std::vector<std::string>& names, ModelReport* m) {
 }
 
 PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
-                         const CalibrateOptions& options) {
+                         const CalibrateOptions& options, Progress* progress) {
   PairReport pair;
   pair.camera_a = a.index;
   pair.camera_b = b.index;
   const int shared = SharedBoard(a, b);
   const bool declared = shared >= 0 && options.board_copies == BoardCopies::kPerCamera;
-  ModelReport model_a;
-  if (declared) {
-    model_a.model = 'A';
-    model_a.status = ModelStatus::kNotApplicable;
-    model_a.reason = "--board-copies per-camera: each camera sees its own print of board " +
-                     std::to_string(shared) + ", so there is no common board";
-  } else {
-    model_a = RunModelA(targets, a, b, options);
-  }
-  pair.models = {model_a, RunModelB(targets, a, b, options),
-                 a.vo || b.vo ? RunModelCVisual(a, b, options) : RunModelC(a, b, options)};
+  pair.models.resize(3);
+  ParallelFor(3, options.num_threads, [&](int k) {
+    ModelReport& m = pair.models[k];
+    if (k == 0 && declared) {
+      m.model = 'A';
+      m.status = ModelStatus::kNotApplicable;
+      m.reason = "--board-copies per-camera: each camera sees its own print of board " +
+                 std::to_string(shared) + ", so there is no common board";
+    } else if (k == 0) {
+      m = RunModelA(targets, a, b, options);
+    } else if (k == 1) {
+      m = RunModelB(targets, a, b, options);
+    } else {
+      m = a.vo || b.vo ? RunModelCVisual(a, b, options) : RunModelC(a, b, options);
+    }
+    if (progress != nullptr) progress->Tick();
+  });
   PairEvidence evidence;
   if (shared >= 0 && (declared || (options.board_copies == BoardCopies::kAuto &&
                                    pair.models[0].status == ModelStatus::kInconsistent))) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "rigcal/calibration/calibrate.h"
+#include "rigcal/util/progress.h"
 #include "rigcal/pose/board_pose.h"
 #include "rigcal/report/calibration_report.h"
 
@@ -29,7 +30,7 @@ constexpr int kMinMotions = 2;
 
 // Models A, B and C for cameras a and b.
 PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
-                         const CalibrateOptions& options);
+                         const CalibrateOptions& options, Progress* progress = nullptr);
 
 // Model C when camera a's or b's motions come from visual odometry
 // (visual_model_c.cc): the board camera's odometry against the VO camera's,

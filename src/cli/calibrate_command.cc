@@ -326,6 +326,9 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
     DatasetDetectionOptions detect_options;
     detect_options.num_threads = threads;
     detect_options.detector.max_image_pixels = options.visual_odometry_options.max_image_pixels;
+    // A few images first: a target that is not the printed board fails in seconds.
+    ThrowIfWrongTarget(ProbeTarget(*dataset, input->targets, detect_options.detector, 8, threads),
+                       input->targets, input->target_file);
     DatasetDetection detection = DetectDataset(*dataset, input->targets, detect_options);
     ThrowIfACameraHasNoReadableImage(*dataset, detection);
     input->cameras = std::move(detection.cameras);
@@ -430,6 +433,7 @@ int RunCalibrate(int argc, char** argv) {
   std::string model = "auto", motion_pairs = "consecutive", odometry = "auto";
   std::string board_copies = "auto";
   long long max_pixels = kDefaultMaxImagePixels;
+  int model_c_max_frames = BoardOdometryOptions().max_frames;
   std::vector<std::string> models;
   int threads = 0;
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
@@ -443,6 +447,9 @@ int RunCalibrate(int argc, char** argv) {
   app.add_option("--model", model, "auto (default), A, B or C: the model to recommend");
   app.add_option("--motion-pairs", motion_pairs,
                  "frame pairs for Model C: consecutive (default) or large-rotation");
+  app.add_option("--model-c-max-frames", model_c_max_frames,
+                 "Model C on board odometry uses at most this many frames, spread evenly over "
+                 "the rig's rotation (default 100; 0: all, slow on long recordings)");
   app.add_option("--odometry", odometry,
                  "Model C motions: auto (default: board odometry, monocular visual odometry for a "
                  "camera that sees no board), board, or visual (visual odometry for every camera "
@@ -454,7 +461,9 @@ int RunCalibrate(int argc, char** argv) {
   app.add_option("--max-image-pixels", max_pixels,
                  "images with more pixels (width x height, read from the file header) are "
                  "skipped without decoding (default 50000000)");
-  app.add_option("--threads", threads, "detection threads (0: all cores)");
+  app.add_option("--threads", threads,
+                 "threads for detection, cameras, board poses, pairs and models (0: all cores); "
+                 "the results do not depend on it");
   app.add_option("--out", out_dir, "output folder (created if missing)")->required();
   ParseArgs(app, argc, argv);
   if (threads < 0) throw InputError("", "--threads", "is " + std::to_string(threads) + "; must be >= 0");
@@ -477,6 +486,9 @@ int RunCalibrate(int argc, char** argv) {
     throw InputError("", "--max-image-pixels", "is " + std::to_string(max_pixels) + "; must be > 0");
   }
   options.visual_odometry_options.max_image_pixels = max_pixels;
+  options.odometry_options.max_frames = model_c_max_frames;
+  options.num_threads = threads;
+  options.show_progress = true;
   if (board_copies == "auto") {
     options.board_copies = BoardCopies::kAuto;
   } else if (board_copies == "shared") {

@@ -84,6 +84,12 @@ struct CalibrateOptions {
   // underestimated); beyond it, it is `inconsistent` (> 1). See ConsistencyTest.
   double consistency_max_variance_factor = 50.0;
   BoardCopies board_copies = BoardCopies::kAuto;
+  // Threads (0: all cores) over the cameras (intrinsics, board poses), the board poses of a
+  // camera, the camera pairs and the models of a pair. The report is byte-identical for any
+  // count: each task writes only its own results, and every Ceres solve runs on one thread.
+  int num_threads = 0;
+  // Progress of the camera and model stages on stderr (rigcal/util/progress.h).
+  bool show_progress = false;
 
   // Throws InputError naming the option and the broken constraint.
   void Check() const;
