@@ -112,6 +112,8 @@ int RunDetect(int argc, char** argv) {
                .string());
     };
   }
+  // A few images first: a target that is not the printed board fails in seconds.
+  ThrowIfWrongTarget(ProbeTarget(dataset, targets, options, 8, threads), targets, target_path);
   const DatasetDetection detection = DetectDataset(dataset, targets, detect_options);
   const std::vector<CameraObservations>& cameras = detection.cameras;
   for (int c = 0; c < dataset.NumCameras(); ++c) {

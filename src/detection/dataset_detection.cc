@@ -9,8 +9,12 @@
 #include <mutex>
 #include <thread>
 
+#include <opencv2/calib3d.hpp>
+
 #include "rigcal/detection/checkerboard_detector.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/parallel.h"
+#include "rigcal/util/progress.h"
 
 namespace rigcal {
 namespace {
@@ -21,37 +25,6 @@ struct Task {
   std::string path;
   DetectionResult result;
   int width = 0, height = 0;
-};
-
-class Progress {
- public:
-  Progress(int total, bool enabled, std::string label)
-      : total_(total), enabled_(enabled), tty_(isatty(STDERR_FILENO) == 1), label_(std::move(label)) {}
-  void Tick() {
-    const int done = ++done_;
-    if (!enabled_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (tty_) {
-      const int width = 40, filled = total_ ? width * done / total_ : width;
-      std::cerr << "\r" << label_ << " [" << std::string(filled, '#')
-                << std::string(width - filled, ' ') << "] " << done << "/" << total_ << " images"
-                << std::flush;
-      if (done == total_) std::cerr << "\n";
-    } else {
-      const int step = std::max(1, total_ / 10);
-      if (done % step == 0 || done == total_) {
-        std::cerr << label_ << ": " << done << "/" << total_ << " images\n";
-      }
-    }
-  }
-
- private:
-  int total_;
-  bool enabled_;
-  bool tty_;
-  std::string label_;
-  std::atomic<int> done_{0};
-  std::mutex mutex_;
 };
 
 }  // namespace
@@ -82,7 +55,8 @@ DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
   const int num_threads = std::max(
       1, std::min<int>(options.num_threads > 0 ? options.num_threads : hw,
                        static_cast<int>(tasks.size())));
-  Progress progress(static_cast<int>(tasks.size()), options.show_progress, options.progress_label);
+  Progress progress(options.progress_label, static_cast<int>(tasks.size()), "images",
+                    options.show_progress);
   std::atomic<size_t> next{0};
   std::mutex callback_mutex, error_mutex;
   std::string worker_error;
@@ -177,6 +151,109 @@ DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
   }
   for (const auto& s : dataset.skipped) out.warnings.push_back("skipped " + s.path + ": " + s.reason);
   return out;
+}
+
+namespace {
+
+// An AprilGrid with every tag36h11 id (24 x 24 tags): finds the markers of any grid.
+TargetSet AnyTagsTarget(int border_bits) {
+  AprilGridParams params;
+  params.tag_rows = params.tag_cols = 24;
+  params.tag_border_bits = border_bits;
+  return TargetSet({MakeAprilGrid(params)});
+}
+
+}  // namespace
+
+TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
+                        const DetectorOptions& options, int max_images, int num_threads) {
+  // Candidate images: every (frame, camera) in frame order, sampled evenly.
+  std::vector<std::string> all, paths;
+  for (const DatasetFrame& f : dataset.frames) {
+    for (int c = 0; c < dataset.NumCameras(); ++c) {
+      if (f.HasImage(c)) all.push_back(f.image_paths[c]);
+    }
+  }
+  const int wanted = std::min<int>(max_images, static_cast<int>(all.size()));
+  for (int k = 0; k < wanted; ++k) {
+    paths.push_back(all[static_cast<size_t>((static_cast<long long>(k) * all.size()) / wanted)]);
+  }
+  bool has_aprilgrid = false;
+  std::vector<cv::Size> checkerboards;
+  for (const Board& b : targets.boards()) {
+    if (b.IsAprilGrid()) has_aprilgrid = true;
+    if (b.IsCheckerboard()) checkerboards.emplace_back(b.Cols(), b.Rows());
+  }
+  struct Outcome {
+    bool readable = false, target = false, tags = false;
+  };
+  std::vector<Outcome> outcomes(paths.size());
+  ParallelFor(static_cast<int>(paths.size()), num_threads, [&](int i) {
+    cv::Mat gray;
+    std::string problem;
+    if (!ReadGrayImage(paths[i], &gray, &problem, options.max_image_pixels)) return;
+    Outcome& o = outcomes[i];
+    o.readable = true;
+    if (has_aprilgrid) {
+      BoardDetector detector(targets, options);
+      for (const BoardObservation& b : detector.Detect(gray).boards) {
+        if (targets.FindBoardById(b.board_id)->IsAprilGrid()) o.target = true;
+      }
+    }
+    for (const cv::Size& size : checkerboards) {
+      // The classic search behind its quick pre-check: ~0.2 s on an image without the
+      // pattern (the pre-check alone passes on AprilGrids, whose corner squares look
+      // like a checkerboard).
+      std::vector<cv::Point2f> corners;
+      if (!o.target &&
+          cv::findChessboardCorners(gray, size, corners,
+                                    cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
+                                        cv::CALIB_CB_FAST_CHECK)) {
+        o.target = true;
+      }
+    }
+    if (o.target || has_aprilgrid) return;
+    for (int bits : {2, 1}) {
+      BoardDetector tags(AnyTagsTarget(bits), options);
+      const DetectionResult r = tags.Detect(gray);
+      if (r.num_tags + r.num_tags_rejected >= 4) {
+        o.tags = true;
+        return;
+      }
+    }
+  });
+  TargetProbe probe;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (!outcomes[i].readable) continue;
+    if (probe.example_path.empty()) probe.example_path = paths[i];
+    ++probe.num_probed;
+    probe.num_with_target += outcomes[i].target;
+    probe.num_with_tags += outcomes[i].tags;
+  }
+  if (probe.TargetMissing() && probe.num_with_tags > 0) {
+    probe.seen_instead = "AprilTag tag36h11 markers (an AprilGrid?) in " +
+                         std::to_string(probe.num_with_tags) + " of " +
+                         std::to_string(probe.num_probed) + " images";
+  }
+  return probe;
+}
+
+void ThrowIfWrongTarget(const TargetProbe& probe, const TargetSet& targets,
+                        const std::string& target_file) {
+  if (!probe.TargetMissing() || probe.seen_instead.empty()) return;
+  std::string described;
+  for (const Board& b : targets.boards()) {
+    described += (described.empty() ? "" : ", ") +
+                 (b.IsCheckerboard() ? "a " + std::to_string(b.Cols()) + "x" +
+                                           std::to_string(b.Rows()) + " checkerboard"
+                                     : std::string("an AprilGrid"));
+  }
+  throw InputError(target_file, "target_type",
+                   "describes " + described + ", but none of " +
+                       std::to_string(probe.num_probed) + " sample images (e.g. " +
+                       probe.example_path + ") shows it; they show " + probe.seen_instead +
+                       "; describe the printed board (rigcal board TARGET.yaml shows what the "
+                       "file describes)");
 }
 
 }  // namespace rigcal

@@ -48,4 +48,29 @@ struct DatasetDetection {
 DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
                                const DatasetDetectionOptions& options = DatasetDetectionOptions());
 
+// A quick look at a few images before the whole dataset is detected, so that a target file
+// that does not describe the printed board fails in seconds instead of after every image.
+// Up to `max_images` readable images, spread evenly over the frames and the cameras, are
+// checked for the target's boards (AprilGrids: the detector; checkerboards: OpenCV's classic
+// search with its fast pre-check, not the whole cascade, which takes seconds on an image
+// without the pattern) and, when none is found, for what they show instead: AprilTag
+// tag36h11 markers of either border width, for a target without AprilGrids.
+struct TargetProbe {
+  int num_probed = 0;          // readable probe images
+  int num_with_target = 0;     // probe images that show the target's boards
+  int num_with_tags = 0;       // probe images with AprilTag markers (checked only when needed)
+  std::string example_path;    // a probe image (for messages)
+  // What the images seem to show instead of the target, e.g. "AprilTag tag36h11 markers
+  // (an AprilGrid?) in 8 of 8 images", or empty when they show the target or nothing known.
+  std::string seen_instead;
+  bool TargetMissing() const { return num_probed > 0 && num_with_target == 0; }
+};
+TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
+                        const DetectorOptions& options, int max_images = 8, int num_threads = 0);
+
+// Throws InputError naming `target_file` and its target_type when the probe found none of the
+// target's boards but something else (TargetProbe::seen_instead); returns otherwise.
+void ThrowIfWrongTarget(const TargetProbe& probe, const TargetSet& targets,
+                        const std::string& target_file);
+
 }  // namespace rigcal
