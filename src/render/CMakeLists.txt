@@ -2,6 +2,6 @@
 # the tag36h11 code table).
 rigcal_add_library(render
   SRCS board_texture.cc coverage.cc plane_texture.cc renderer.cc trajectory.cc scene.cc
-       render_dataset.cc
+       render_dataset.cc observe.cc
   DEPS rigcal_camera rigcal_board rigcal_io rigcal_geometry rigcal_util Eigen3::Eigen
   PRIVATE_DEPS apriltag::apriltag yaml-cpp opencv_core opencv_imgcodecs Threads::Threads)

@@ -48,3 +48,17 @@ target_compile_definitions(bench_gates PRIVATE RIGCAL_TEST_IMAGES_DIR="${RIGCAL_
                            RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 rigcal_set_warnings(bench_gates)
 set_target_properties(bench_gates PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench_scale: Calibrate's time, peak RSS and error over the first 50 ... 1,500 frames of a long
+# smooth stereo AprilGrid sequence (tools/bench/scenes/scale_stereo.yaml), side by side with
+# cv::stereoCalibrate on the same corners; prints each column's growth exponent.
+add_executable(bench_scale
+  bench_scale.cc
+  ${PROJECT_SOURCE_DIR}/tests/rig/opencv_stereo.cc)
+target_include_directories(bench_scale PRIVATE ${PROJECT_SOURCE_DIR}/tests/rig)
+target_link_libraries(bench_scale PRIVATE rigcal_calibration rigcal_render rigcal_io ${OpenCV_LIBS})
+target_compile_definitions(bench_scale PRIVATE RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(bench_scale rigcal)
+rigcal_set_warnings(bench_scale)
+set_target_properties(bench_scale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
