@@ -9,9 +9,9 @@
 #include <ceres/ceres.h>
 #include <opencv2/calib3d.hpp>
 
-#include "marginal_covariance.h"
 #include "planar_pnp.h"
 #include "rigcal/geometry/se3_manifold.h"
+#include "rigcal/pose/marginal_covariance.h"
 #include "rigcal/pose/reprojection_error.h"
 #include "rigcal/util/error.h"
 

@@ -1,4 +1,4 @@
-#include "marginal_covariance.h"
+#include "rigcal/pose/marginal_covariance.h"
 
 #include <cmath>
 #include <vector>
@@ -8,11 +8,12 @@
 
 namespace rigcal::internal {
 
-bool MarginalCovarianceOfFirstBlock(const ceres::CRSMatrix& jacobian, int first_size,
-                                    int block_size, Eigen::MatrixXd* cov) {
-  const int f = first_size, b = block_size;
-  if (f <= 0 || b <= 0 || jacobian.num_cols < f || (jacobian.num_cols - f) % b != 0) return false;
-  const int num_blocks = (jacobian.num_cols - f) / b;
+bool ReducedInformation(const ceres::CRSMatrix& jacobian, int kept_begin, int kept_size,
+                        int eliminated_begin, int num_blocks, int block_size,
+                        Eigen::MatrixXd* info) {
+  const int f = kept_size, b = block_size;
+  if (f <= 0 || b <= 0 || num_blocks < 0) return false;
+  const int eliminated_end = eliminated_begin + num_blocks * b;
   Eigen::MatrixXd h_ff = Eigen::MatrixXd::Zero(f, f);
   std::vector<Eigen::MatrixXd> h_fk(num_blocks, Eigen::MatrixXd::Zero(f, b));
   std::vector<Eigen::MatrixXd> h_kk(num_blocks, Eigen::MatrixXd::Zero(b, b));
@@ -23,27 +24,36 @@ bool MarginalCovarianceOfFirstBlock(const ceres::CRSMatrix& jacobian, int first_
     int k = -1;
     for (int i = jacobian.rows[r]; i < jacobian.rows[r + 1]; ++i) {
       const int col = jacobian.cols[i];
-      if (col < f) {
-        row_f(col) = jacobian.values[i];
+      if (col >= kept_begin && col < kept_begin + f) {
+        row_f(col - kept_begin) = jacobian.values[i];
         continue;
       }
-      const int block = (col - f) / b;
+      if (col < eliminated_begin || col >= eliminated_end) return false;
+      const int block = (col - eliminated_begin) / b;
       if (k >= 0 && block != k) return false;
       k = block;
-      row_k(col - f - b * k) = jacobian.values[i];
+      row_k(col - eliminated_begin - b * k) = jacobian.values[i];
     }
     h_ff.noalias() += row_f * row_f.transpose();
     if (k < 0) continue;
     h_fk[k].noalias() += row_f * row_k.transpose();
     h_kk[k].noalias() += row_k * row_k.transpose();
   }
-  Eigen::MatrixXd s = h_ff;
   for (int k = 0; k < num_blocks; ++k) {
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(h_kk[k]);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return false;
-    s.noalias() -= h_fk[k] * ldlt.solve(h_fk[k].transpose());
+    h_ff.noalias() -= h_fk[k] * ldlt.solve(h_fk[k].transpose());
   }
-  s = 0.5 * (s + s.transpose());
+  *info = 0.5 * (h_ff + h_ff.transpose());
+  return true;
+}
+
+bool MarginalCovarianceOfFirstBlock(const ceres::CRSMatrix& jacobian, int first_size,
+                                    int block_size, Eigen::MatrixXd* cov) {
+  const int f = first_size, b = block_size;
+  if (f <= 0 || b <= 0 || jacobian.num_cols < f || (jacobian.num_cols - f) % b != 0) return false;
+  Eigen::MatrixXd s;
+  if (!ReducedInformation(jacobian, 0, f, f, (jacobian.num_cols - f) / b, b, &s)) return false;
   const Eigen::VectorXd d = s.diagonal();
   if (!(d.minCoeff() > 0.0) || !d.allFinite()) return false;
   const Eigen::VectorXd inv_sqrt = d.cwiseSqrt().cwiseInverse();

@@ -13,6 +13,7 @@
 #include "rig_problem.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/geometry/se3_manifold.h"
+#include "rigcal/pose/marginal_covariance.h"
 
 namespace rigcal::internal {
 namespace {
@@ -94,30 +95,11 @@ RigInformation ComputeRigInformation(RigProblemData& data) {
     out.message = "the Jacobian could not be evaluated";
     return out;
   }
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(crs.values.size());
-  for (int r = 0; r < crs.num_rows; ++r) {
-    for (int i = crs.rows[r]; i < crs.rows[r + 1]; ++i) {
-      triplets.emplace_back(r, crs.cols[i], crs.values[i]);
-    }
-  }
-  Eigen::SparseMatrix<double> jacobian(crs.num_rows, crs.num_cols);
-  jacobian.setFromTriplets(triplets.begin(), triplets.end());
-  const Eigen::SparseMatrix<double> hessian = jacobian.transpose() * jacobian;
-
-  // Schur complement over the 6x6 pose blocks (each residual touches one pose).
-  const Eigen::MatrixXd right = Eigen::MatrixXd(hessian.rightCols(m));  // (p + m) x m
-  Eigen::MatrixXd info = right.bottomRows(m);
-  std::vector<Matrix6d> pose_blocks(num_pose_blocks, Matrix6d::Zero());
-  for (int c = 0; c < p; ++c) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(hessian, c); it; ++it) {
-      if (it.row() / 6 == c / 6) pose_blocks[c / 6](it.row() % 6, c % 6) = it.value();
-    }
-  }
-  for (int i = 0; i < num_pose_blocks; ++i) {
-    const Eigen::Matrix<double, 6, Eigen::Dynamic> coupling = right.middleRows(6 * i, 6);
-    const Eigen::LDLT<Matrix6d> ldlt(pose_blocks[i]);
-    info.noalias() -= coupling.transpose() * ldlt.solve(coupling);
+  // Schur complement over the 6x6 pose blocks (each residual touches one pose), row by row.
+  Eigen::MatrixXd info;
+  if (!ReducedInformation(crs, p, m, 0, num_pose_blocks, 6, &info)) {
+    out.message = "a board pose is not determined by its corners";
+    return out;
   }
   out.info = 0.5 * (info + info.transpose());
   if (!InvertInformation(out.info, &out.cov)) {

@@ -4,6 +4,10 @@
 //   - the intrinsics' marginal covariance from the sparse Jacobian;
 //   - the same report for any thread count;
 //   - a target that is not the printed board fails after a few images, with what they show.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -12,11 +16,11 @@
 #include <ceres/crs_matrix.h>
 #include <gtest/gtest.h>
 
-#include "../../src/pose/marginal_covariance.h"
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/cli/detect_command.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/pose/board_odometry.h"
+#include "rigcal/pose/marginal_covariance.h"
 #include "rigcal/render/observe.h"
 #include "rigcal/render/scene.h"
 #include "rigcal/util/atomic_file.h"
@@ -171,6 +175,47 @@ TEST(LongSequence, ModelCBudgetAndThreadCount) {
   for (size_t i = 0; i < one.cameras.size(); ++i) {
     EXPECT_EQ(one.cameras[i].reprojection_rms_px, two.cameras[i].reprojection_rms_px);
   }
+}
+
+// Issue 18: the memory of every stage is linear in the frames. 2,000 frames of the video
+// (400,000 corners), intrinsics given, in a child process: its peak RSS stays under 1 GB
+// (bench_scale measures 730 MB; before issue 16, 200 frames took 330 MB and 1,416 frames
+// 3.2 GB before they finished).
+TEST(LongSequence, TwoThousandFramesStayUnderOneGigabyte) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine make RSS meaningless";
+#endif
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    int code = 2;
+    try {
+      const Scene scene = ReadSceneYaml(std::string(RIGCAL_SOURCE_DIR) +
+                                        "/tools/bench/scenes/scale_stereo.yaml");
+      const Trajectory trajectory = MakeTrajectory(scene);
+      CalibrationInput input;
+      input.targets = scene.targets;
+      input.cameras = ObserveScene(scene, trajectory, 0.2, 1601);
+      CalibrateOptions options;
+      options.intrinsics = scene.camchain;
+      const CalibrationReport report = Calibrate(input, options);
+      rusage usage{};
+      getrusage(RUSAGE_SELF, &usage);
+      std::fprintf(stderr, "2000 frames: peak RSS %.0f MB, recommended %c\n",
+                   usage.ru_maxrss / 1024.0, report.pairs[0].recommended);
+      code = trajectory.NumFrames() == 2000 && report.pairs[0].recommended == 'A'
+                 ? (usage.ru_maxrss < 1024L * 1024L ? 0 : 1)
+                 : 3;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+    }
+    std::fflush(stderr);
+    _exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: peak RSS over 1 GB; 2: an exception; 3: not calibrated";
 }
 
 // A checkerboard target on AprilGrid images: exit 2 after the sample images, naming the

@@ -16,7 +16,7 @@
 //
 // Usage: build/bench_scale [--frames 50,100,200,400,800,1500] [--repeats 1] [--sigma 0.2]
 //                          [--threads 0 (all cores)] [--skip-calibrated] [--skip-opencv]
-//                          [--opencv-max-frames 400] [--skip-images] [--image-frames 60]
+//                          [--opencv-max-frames 200] [--skip-images] [--image-frames 60]
 //
 // From images (last table): the first 60 frames of the same scene rendered into
 // build/bench_scale_work, then `build/rigcal calibrate` on them, everything included
@@ -115,6 +115,7 @@ double PeakRssMb() {
 // Runs `job` in a forked child and returns the Row it reports (ok = false if it died).
 template <typename Job>
 Row InChild(Job job) {
+  if (std::getenv("BENCH_SCALE_NO_FORK") != nullptr) return job();  // for heaptrack / perf
   int fds[2];
   if (pipe(fds) != 0) return Row{};
   std::fflush(stdout);
@@ -356,7 +357,7 @@ int main(int argc, char** argv) {
   int repeats = 1, threads = 0;
   double sigma = 0.2;
   bool calibrated = true, opencv = true, images = true;
-  int opencv_max_frames = 400, image_frames = 60;
+  int opencv_max_frames = 200, image_frames = 60;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {

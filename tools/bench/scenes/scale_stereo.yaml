@@ -1,5 +1,5 @@
 # bench_scale: the stereo_aprilgrid rig (EuRoC intrinsics and extrinsics) moving smoothly
-# before one Kalibr AprilGrid for 1,500 frames at 20 Hz (75 s), a calibration video.
+# before one Kalibr AprilGrid for 2,000 frames at 20 Hz (100 s), a calibration video.
 seed: 1600
 camchain:
   cam0:
@@ -30,7 +30,7 @@ boards:
     T_world_board: {rotation: [3.141592653589793, 0, 0], translation: [-0.275, 0.33, 1.1]}
 trajectory:
   type: smooth
-  num_frames: 1500
+  num_frames: 2000
   start_time_ns: 1500000000000000000
   frame_period_ns: 50000000
   pivot: [0.055, 0.0, 1.1]
