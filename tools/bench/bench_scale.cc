@@ -76,19 +76,22 @@ struct Row {
   double total_s = NAN, intrinsics_s = NAN, extrinsics_s = NAN;
   double rss_mb = NAN;
   double trans_err_mm = NAN, rot_err_deg = NAN, sigma_t_mm = NAN;
+  double c_err_mm = NAN, c_sigma_mm = NAN;  // rigcal's Model C (on at most 100 frames)
+  int c_frames = 0;
   std::string model;  // recommended model, or the OpenCV variant
   std::string Serialize() const {
     std::ostringstream s;
     s.precision(17);
     s << ok << ' ' << total_s << ' ' << intrinsics_s << ' ' << extrinsics_s << ' ' << rss_mb << ' '
       << trans_err_mm << ' ' << rot_err_deg << ' ' << sigma_t_mm << ' '
-      << (model.empty() ? "-" : model);
+      << (model.empty() ? "-" : model) << ' ' << c_err_mm << ' ' << c_sigma_mm << ' '
+      << c_frames;
     return s.str();
   }
   static Row Parse(const std::string& text) {
     Row r;
     std::istringstream s(text);
-    std::string f[9];
+    std::string f[12];
     for (std::string& x : f) s >> x;
     auto num = [](const std::string& x) { return std::strtod(x.c_str(), nullptr); };  // "nan" too
     r.ok = f[0] == "1";
@@ -96,6 +99,8 @@ struct Row {
     r.rss_mb = num(f[4]), r.trans_err_mm = num(f[5]), r.rot_err_deg = num(f[6]);
     r.sigma_t_mm = num(f[7]);
     r.model = f[8] == "-" ? "" : f[8];
+    r.c_err_mm = num(f[9]), r.c_sigma_mm = num(f[10]);
+    r.c_frames = static_cast<int>(num(f[11]));
     return r;
   }
 };
@@ -162,6 +167,14 @@ Row RunRigcal(const std::vector<CameraObservations>& obs, const Scene& scene, bo
   r.total_s = Seconds(t0);
   r.intrinsics_s = report.times.intrinsics_s;
   r.extrinsics_s = report.times.extrinsics_s;
+  const ModelReport* c = report.pairs.empty() ? nullptr : report.pairs[0].Model('C');
+  if (c != nullptr && c->status == ModelStatus::kOk) {
+    Row e;
+    ErrorAgainst(c->estimate.T_a_b, scene.T_cam_rig[1].Inverse(), &e);
+    r.c_err_mm = e.trans_err_mm;
+    r.c_sigma_mm = 1e3 * std::sqrt(c->estimate.cov.bottomRightCorner<3, 3>().trace());
+    r.c_frames = c->frames_used;
+  }
   const ModelReport* m = report.pairs.empty() ? nullptr : report.pairs[0].Recommended();
   if (m == nullptr) return r;
   r.ok = true;
@@ -437,14 +450,15 @@ int main(int argc, char** argv) {
                     : (" (not run above " + std::to_string(opencv_max_frames) +
                        " frames: --opencv-max-frames)").c_str());
     std::printf("| frames | total s | intrinsics s | extrinsics s | peak RSS MB | model | "
-                "|dt| mm | drot deg | sigma_t mm |\n");
-    std::printf("|---:|---:|---:|---:|---:|:---:|---:|---:|---:|\n");
+                "|dt| mm | drot deg | sigma_t mm | C: frames | C: |dt| mm | C: sigma_t mm |\n");
+    std::printf("|---:|---:|---:|---:|---:|:---:|---:|---:|---:|---:|---:|---:|\n");
     std::vector<double> total, intr, extr;
     for (size_t i = 0; i < frames.size(); ++i) {
       const Row& r = col.rows[i];
-      std::printf("| %d | %.2f | %.2f | %.2f | %.0f | %s | %.3f | %.4f | %.3f |\n", frames[i],
-                  r.total_s, r.intrinsics_s, r.extrinsics_s, r.rss_mb,
-                  r.ok ? r.model.c_str() : "FAILED", r.trans_err_mm, r.rot_err_deg, r.sigma_t_mm);
+      std::printf("| %d | %.2f | %.2f | %.2f | %.0f | %s | %.3f | %.4f | %.3f | %d | %.3f | %.3f |\n",
+                  frames[i], r.total_s, r.intrinsics_s, r.extrinsics_s, r.rss_mb,
+                  r.ok ? r.model.c_str() : "FAILED", r.trans_err_mm, r.rot_err_deg, r.sigma_t_mm,
+                  r.c_frames, r.c_err_mm, r.c_sigma_mm);
       total.push_back(r.total_s);
       intr.push_back(r.intrinsics_s);
       extr.push_back(r.extrinsics_s);
