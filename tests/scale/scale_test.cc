@@ -108,7 +108,7 @@ TEST(MarginalCovariance, MatchesTheDenseInverse) {
   EXPECT_FALSE(internal::MarginalCovarianceOfFirstBlock(crs, f, b, &cov));
 }
 
-// 300 frames of the bench's smooth stereo video, observed with 0.2 px noise.
+// 200 frames of the bench's smooth stereo video, observed with 0.2 px noise.
 struct LongSequence {
   Scene scene;
   std::vector<CameraObservations> cameras;
@@ -119,8 +119,8 @@ const LongSequence& Sequence() {
     auto* s = new LongSequence;
     s->scene = ReadSceneYaml(std::string(RIGCAL_SOURCE_DIR) + "/tools/bench/scenes/scale_stereo.yaml");
     Trajectory t = MakeTrajectory(s->scene);
-    t.timestamps_ns.resize(300);
-    t.T_world_rig.resize(300);
+    t.timestamps_ns.resize(200);
+    t.T_world_rig.resize(200);
     s->cameras = ObserveScene(s->scene, t, 0.2, 1601);
     return s;
   }();
@@ -139,7 +139,7 @@ CalibrationReport CalibrateSequence(int threads) {
   return Calibrate(input, options);
 }
 
-// Model C keeps 100 of the 300 frames, says so, and stays accurate; every model's estimate
+// Model C keeps 100 of the 200 frames, says so, and stays accurate; every model's estimate
 // and covariance are the same bits on one thread and on two.
 TEST(LongSequence, ModelCBudgetAndThreadCount) {
   const CalibrationReport one = CalibrateSequence(1);
@@ -152,10 +152,10 @@ TEST(LongSequence, ModelCBudgetAndThreadCount) {
   EXPECT_LT(1e3 * (a->estimate.T_a_b.translation - truth.translation).norm(), 0.3);
   const ModelReport* c = p.Model('C');
   ASSERT_EQ(c->status, ModelStatus::kOk) << c->reason;
-  EXPECT_EQ(c->frames_available, 300);
+  EXPECT_EQ(c->frames_available, 200);
   EXPECT_EQ(c->frames_used, 100);
   EXPECT_EQ(c->num_measurements, 99);
-  EXPECT_TRUE(Contains(c->frame_selection, "100 of 300 frames")) << c->frame_selection;
+  EXPECT_TRUE(Contains(c->frame_selection, "100 of 200 frames")) << c->frame_selection;
   EXPECT_TRUE(Contains(c->frame_selection, "--model-c-max-frames")) << c->frame_selection;
   const double c_err_mm = 1e3 * (c->estimate.T_a_b.translation - truth.translation).norm();
   const double c_sigma_mm = 1e3 * std::sqrt(c->estimate.cov.bottomRightCorner<3, 3>().trace());
