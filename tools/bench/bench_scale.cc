@@ -17,6 +17,7 @@
 // Usage: build/bench_scale [--frames 50,100,200,400,800,1500] [--repeats 1] [--sigma 0.2]
 //                          [--threads 0 (all cores)] [--skip-calibrated] [--skip-opencv]
 //                          [--opencv-max-frames 200] [--skip-images] [--image-frames 60]
+//                          [--skip-mrcal] [--mrcal-max-frames 1500]
 //
 // From images (last table): the first 60 frames of the same scene rendered into
 // build/bench_scale_work, then `build/rigcal calibrate` on them, everything included
@@ -24,6 +25,12 @@
 // same images (aruco detection of the tag36h11 markers, calibrateCamera per camera,
 // stereoCalibrate), and `rigcal calibrate` with a checkerboard target.yaml on those images
 // (how fast the wrong target fails).
+//
+// mrcal (last table, when /usr/bin/mrcal-calibrate-cameras exists): mrcal takes regular grids
+// only, so the same rig and motion with a checkerboard (scenes/scale_stereo_checkerboard.yaml),
+// full-board views only; both calibrate the intrinsics; mrcal reads the corners from a
+// corners.vnl cache, runs as its command-line tool (its time includes Python's start-up,
+// about a second).
 #include <sys/resource.h>
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -232,7 +239,7 @@ Row MinOf(const std::vector<Row>& repeats) {
 // pipeline (aruco detection, calibrateCamera per camera, stereoCalibrate), and the wrong-target
 // probe. rigcal runs as the binary, in a child process.
 
-int RunBinary(const std::vector<std::string>& args, double* seconds) {
+int RunBinary(const std::vector<std::string>& args, double* seconds, double* rss_mb = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   std::fflush(stdout);
   const pid_t pid = fork();
@@ -247,8 +254,10 @@ int RunBinary(const std::vector<std::string>& args, double* seconds) {
     _exit(127);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
   *seconds = Seconds(t0);
+  if (rss_mb != nullptr) *rss_mb = usage.ru_maxrss / 1024.0;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -361,6 +370,107 @@ void FromImages(const Scene& scene, int frames, int repeats) {
               wrong, wrong_status);
 }
 
+// --- mrcal (Debian's mrcal, when installed) on the same corners: it takes regular grids only,
+// so this part uses the checkerboard version of the scene and full-board views only, and
+// compares with rigcal with its intrinsics calibrated (mrcal-calibrate-cameras always
+// calibrates them; LENSMODEL_OPENCV4 is rigcal's pinhole-radtan).
+
+// T_cam1_cam0 from mrcal's camera-1 model ('extrinsics': rt_cam_ref, ref = camera 0).
+bool ReadMrcalExtrinsics(const std::string& path, Rigid3* T_cam1_cam0) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return false;
+  std::string text;
+  char buffer[4096];
+  size_t got;
+  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, got);
+  std::fclose(f);
+  const size_t at = text.find("'extrinsics'");
+  if (at == std::string::npos) return false;
+  const size_t open = text.find('[', at);
+  double v[6];
+  const char* c = text.c_str() + open + 1;
+  for (double& x : v) {
+    char* end = nullptr;
+    x = std::strtod(c, &end);
+    if (end == c) return false;
+    c = end;
+    while (*c == ',' || *c == ' ' || *c == '\n') ++c;
+  }
+  const Eigen::Vector3d r(v[0], v[1], v[2]);
+  T_cam1_cam0->rotation = r.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(r.norm(), r.normalized()))
+                                       : Eigen::Quaterniond::Identity();
+  T_cam1_cam0->translation = Eigen::Vector3d(v[3], v[4], v[5]);
+  return true;
+}
+
+void Mrcal(const std::vector<int>& frames, int max_frames, double sigma, int threads) {
+  const std::string tool = "/usr/bin/mrcal-calibrate-cameras";
+  if (access(tool.c_str(), X_OK) != 0) {
+    std::printf("\nmrcal: not installed (apt-get install mrcal python3-mrcal), not compared\n");
+    return;
+  }
+  const Scene scene =
+      ReadSceneYaml(RIGCAL_SOURCE_DIR "/tools/bench/scenes/scale_stereo_checkerboard.yaml");
+  const Board& board = scene.targets.board(0);
+  const int corners = board.Rows() * board.Cols();
+  const std::vector<CameraObservations> all =
+      ObserveScene(scene, MakeTrajectory(scene), sigma, 1611, corners);  // full boards only
+  const std::string root = RIGCAL_BINARY_DIR "/bench_scale_work/mrcal";
+  std::printf("\nmrcal on the same corners: the checkerboard scene (9 x 6, 80 mm), full-board views "
+              "only, intrinsics calibrated by both (mrcal LENSMODEL_OPENCV4, seeded with focal 458 "
+              "px)\n");
+  std::printf("| frames | rigcal s | rigcal RSS MB | rigcal |dt| mm | rigcal drot deg | mrcal s | "
+              "mrcal RSS MB | mrcal |dt| mm | mrcal drot deg | time ratio |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int n : frames) {
+    if (n > max_frames) continue;
+    const std::vector<CameraObservations> obs = FirstFrames(all, n);
+    const Row ours = InChild([&] { return RunRigcal(obs, scene, false, threads); });
+    const std::string dir = root + "/" + std::to_string(n);
+    std::filesystem::create_directories(dir);
+    {
+      std::FILE* f = std::fopen((dir + "/corners.vnl").c_str(), "w");
+      std::fprintf(f, "# filename x y level\n");
+      for (int c = 0; c < 2; ++c) {
+        for (size_t k = 0; k < obs[c].frames.size(); ++k) {
+          const FrameObservations& fr = obs[c].frames[k];
+          if (fr.result.boards.empty()) continue;
+          char name[64];
+          std::snprintf(name, sizeof name, "cam%d-%06zu.png", c, k);
+          for (const CornerObservation& p : fr.result.boards[0].corners) {
+            std::fprintf(f, "%s %.6f %.6f 0\n", name, p.pixel.x(), p.pixel.y());
+          }
+        }
+      }
+      std::fclose(f);
+    }
+    double seconds = 0, rss = 0;
+    const int status =
+        RunBinary({tool, "--corners-cache", dir + "/corners.vnl", "--lensmodel", "LENSMODEL_OPENCV4",
+                   "--focal", "458", "--object-spacing", "0.08", "--object-width-n", "9",
+                   "--object-height-n", "6", "--imagersize", "752", "480", "--outdir", dir,
+                   "cam0-*.png", "cam1-*.png"},
+                  &seconds, &rss);
+    Row theirs;
+    Rigid3 T_cam1_cam0;
+    std::string model;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() > 13 && name.compare(name.size() - 13, 13, "1.cameramodel") == 0) {
+        model = e.path().string();
+      }
+    }
+    if (status == 0 && !model.empty() && ReadMrcalExtrinsics(model, &T_cam1_cam0)) {
+      theirs.ok = true;
+      ErrorAgainst(T_cam1_cam0.Inverse(), scene.T_cam_rig[1].Inverse(), &theirs);
+    }
+    std::printf("| %d | %.2f | %.0f | %.3f | %.4f | %.2f | %.0f | %.3f | %.4f | %.2f |\n", n,
+                ours.total_s, ours.rss_mb, ours.trans_err_mm, ours.rot_err_deg, seconds, rss,
+                theirs.trans_err_mm, theirs.rot_err_deg, seconds / ours.total_s);
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 }  // namespace rigcal
 
@@ -370,7 +480,8 @@ int main(int argc, char** argv) {
   int repeats = 1, threads = 0;
   double sigma = 0.2;
   bool calibrated = true, opencv = true, images = true;
-  int opencv_max_frames = 200, image_frames = 60;
+  int opencv_max_frames = 200, image_frames = 60, mrcal_max_frames = 1500;
+  bool mrcal = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -397,6 +508,10 @@ int main(int argc, char** argv) {
       opencv = false;
     } else if (a == "--skip-images") {
       images = false;
+    } else if (a == "--skip-mrcal") {
+      mrcal = false;
+    } else if (a == "--mrcal-max-frames") {
+      mrcal_max_frames = std::atoi(next().c_str());
     } else if (a == "--opencv-max-frames") {
       opencv_max_frames = std::atoi(next().c_str());
     } else if (a == "--image-frames") {
@@ -405,7 +520,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: bench_scale [--frames 50,100,...] [--repeats N] [--sigma PX] "
                    "[--threads N] [--skip-calibrated] [--skip-opencv] [--opencv-max-frames N] "
-                   "[--skip-images] [--image-frames N]\n");
+                   "[--skip-images] [--image-frames N] [--skip-mrcal] [--mrcal-max-frames N]\n");
       return 2;
     }
   }
@@ -469,5 +584,6 @@ int main(int argc, char** argv) {
                 GrowthExponent(frames, extr));
   }
   if (images) FromImages(scene, image_frames, repeats);
+  if (mrcal) Mrcal(frames, mrcal_max_frames, sigma, threads);
   return 0;
 }
