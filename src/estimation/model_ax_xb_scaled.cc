@@ -16,7 +16,6 @@
 namespace rigcal {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Camera b's translations count as noise when z's chi2(3K) upper tail is above this.
 constexpr double kTranslationSignificance = 1e-3;
