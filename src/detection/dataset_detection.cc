@@ -243,9 +243,11 @@ void ThrowIfWrongTarget(const TargetProbe& probe, const TargetSet& targets,
   if (!probe.TargetMissing() || probe.seen_instead.empty()) return;
   std::string described;
   for (const Board& b : targets.boards()) {
+    const std::string size = std::to_string(b.Cols()) + "x" + std::to_string(b.Rows());
+    // "an 8x6", "an 11x8", "an 18x..." (eight, eleven, eighteen), else "a".
+    const bool vowel = size[0] == '8' || size.rfind("11", 0) == 0 || size.rfind("18", 0) == 0;
     described += (described.empty() ? "" : ", ") +
-                 (b.IsCheckerboard() ? "a " + std::to_string(b.Cols()) + "x" +
-                                           std::to_string(b.Rows()) + " checkerboard"
+                 (b.IsCheckerboard() ? (vowel ? "an " : "a ") + size + " checkerboard"
                                      : std::string("an AprilGrid"));
   }
   throw InputError(target_file, "target_type",
