@@ -57,7 +57,7 @@ print(r.returncode); print(r.stderr.strip().splitlines()[-1][:150])
 PY
 python3 $W/lock.py > $W/lock.txt; printf '| OUTDIR locked by another process | %s | %s | %s |\n' "$(sed -n 1p $W/lock.txt)" "$(sed -n 2p $W/lock.txt)" "$(state $W/locked)"
 $R calibrate $T/stereo_checkerboard --out $W/sig >/dev/null 2>&1
-for sig in INT TERM; do $R calibrate $T/stereo_aprilgrid --out $W/sig > /dev/null 2>&1 & p=$!; sleep 0.35; kill -$sig $p; wait $p; rc=$?; printf '| SIG%s 0.35 s into a run over an earlier run'"'"'s outputs | %s | - | %s (%s) |\n' $sig $rc "$(state $W/sig)" "$(grep -c 640 $W/sig/camchain.yaml) files of the earlier run"; done
+for sig in INT TERM; do $R calibrate $T/stereo_aprilgrid --out $W/sig > /dev/null 2>&1 & p=$!; sleep 0.35; kill -$sig $p; wait $p; rc=$?; printf '| SIG%s 0.35 s into a run over an earlier run'"'"'s outputs | %s | - | %s (%s) |\n' $sig $rc "$(state $W/sig)" "$(grep -q 'resolution: \[640, 480\]' $W/sig/camchain.yaml && echo "the earlier run's set, intact: camchain.yaml still 640x480" || echo "camchain.yaml is not the earlier run's")"; done
 d=$(copy huge); python3 -c "
 import zlib,struct
 def chunk(t,d): return struct.pack('>I',len(d))+t+d+struct.pack('>I',zlib.crc32(t+d)&0xffffffff)
