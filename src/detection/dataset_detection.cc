@@ -1,10 +1,7 @@
 #include "rigcal/detection/dataset_detection.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
-#include <iostream>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -51,10 +48,8 @@ DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
       tasks.push_back(std::move(t));
     }
   }
-  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int num_threads = std::max(
-      1, std::min<int>(options.num_threads > 0 ? options.num_threads : hw,
-                       static_cast<int>(tasks.size())));
+  const int num_threads =
+      std::max(1, std::min<int>(ResolveThreads(options.num_threads), static_cast<int>(tasks.size())));
   Progress progress(options.progress_label, static_cast<int>(tasks.size()), "images",
                     options.show_progress);
   std::atomic<size_t> next{0};
@@ -178,12 +173,16 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
   for (int k = 0; k < wanted; ++k) {
     paths.push_back(all[static_cast<size_t>((static_cast<long long>(k) * all.size()) / wanted)]);
   }
-  bool has_aprilgrid = false;
+  // AprilGrids through the detector (without the target's checkerboards: their full corner
+  // search is the slow part this probe avoids), checkerboards through the quick search below.
+  std::vector<Board> aprilgrids;
   std::vector<cv::Size> checkerboards;
   for (const Board& b : targets.boards()) {
-    if (b.IsAprilGrid()) has_aprilgrid = true;
+    if (b.IsAprilGrid()) aprilgrids.push_back(b);
     if (b.IsCheckerboard()) checkerboards.emplace_back(b.Cols(), b.Rows());
   }
+  const bool has_aprilgrid = !aprilgrids.empty();
+  const TargetSet aprilgrid_targets = has_aprilgrid ? TargetSet(aprilgrids) : TargetSet();
   struct Outcome {
     bool readable = false, target = false, tags = false;
   };
@@ -195,10 +194,7 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
     Outcome& o = outcomes[i];
     o.readable = true;
     if (has_aprilgrid) {
-      BoardDetector detector(targets, options);
-      for (const BoardObservation& b : detector.Detect(gray).boards) {
-        if (targets.FindBoardById(b.board_id)->IsAprilGrid()) o.target = true;
-      }
+      o.target = !BoardDetector(aprilgrid_targets, options).Detect(gray).boards.empty();
     }
     for (const cv::Size& size : checkerboards) {
       // The classic search behind its quick pre-check: ~0.2 s on an image without the

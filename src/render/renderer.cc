@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include "rigcal/render/coverage.h"
 #include "rigcal/util/error.h"
@@ -19,7 +18,6 @@ uint64_t SplitMix64(uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
   return x ^ (x >> 31);
 }
-
 
 // Value noise on the integer lattice, trilinear with smoothstep weights, in
 // [0, 1): lattice values come from a 64K table of seeded uniforms indexed by

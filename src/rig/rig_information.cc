@@ -2,7 +2,6 @@
 // the board poses, and the observability diagnosis of each T_camk_cam0.
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
-#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -101,7 +100,7 @@ RigInformation ComputeRigInformation(RigProblemData& data) {
     out.message = "a board pose is not determined by its corners";
     return out;
   }
-  out.info = 0.5 * (info + info.transpose());
+  out.info = info;  // symmetric: ReducedInformation returns it so
   if (!InvertInformation(out.info, &out.cov)) {
     out.message = "the information of the extrinsics, boards and intrinsics is singular";
     return out;
