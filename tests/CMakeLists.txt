@@ -17,7 +17,8 @@ if(RIGCAL_RENDERER)
 else()
   set(RIGCAL_RENDER_COMMAND rigcal)
 endif()
-foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap_board_and_scene)
+foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap_board_and_scene
+            surround_aprilgrid line_mixed rig_board_and_scene)
   add_test(NAME render/full_${set}
     COMMAND ${RIGCAL_RENDER_COMMAND} render ${RIGCAL_TEST_IMAGES_DIR}/${set}/scene.yaml
             --out ${RIGCAL_RENDERED_DIR}/${set} --force)

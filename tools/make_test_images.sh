@@ -25,9 +25,12 @@ declare -A frames=(
   [degenerate_translation]=5
   [fisheye_aprilgrid]=6
   [nonoverlap_board_and_scene]=4
+  [surround_aprilgrid]=1
+  [line_mixed]=1
+  [rig_board_and_scene]=1
 )
 for set in stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid degenerate_translation fisheye_aprilgrid \
-           nonoverlap_board_and_scene; do
+           nonoverlap_board_and_scene surround_aprilgrid line_mixed rig_board_and_scene; do
   "${render[@]}" "test_images/$set/scene.yaml" --out "test_images/$set" \
     --frames "${frames[$set]}" --threads 2 --force
 done

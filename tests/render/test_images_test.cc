@@ -27,8 +27,13 @@ namespace fs = std::filesystem;
 const std::string kTestImages = RIGCAL_TEST_IMAGES_DIR;
 const char* kSets[] = {"stereo_aprilgrid",     "stereo_checkerboard",
                        "nonoverlap_aprilgrid", "degenerate_translation",
-                       "fisheye_aprilgrid",    "nonoverlap_board_and_scene"};
-constexpr int kRegeneratedFrames = 2;
+                       "fisheye_aprilgrid",    "nonoverlap_board_and_scene",
+                       "surround_aprilgrid",   "line_mixed",
+                       "rig_board_and_scene"};
+// The multi-camera sets ship one frame per camera (test_images/README.md).
+int RegeneratedFrames(const std::string& set) {
+  return set == "surround_aprilgrid" || set == "line_mixed" || set == "rig_board_and_scene" ? 1 : 2;
+}
 
 std::vector<std::string> Pngs(const fs::path& folder) {
   std::vector<std::string> names;
@@ -50,7 +55,7 @@ TEST(TestImagesTest, FirstFramesRegenerateByteForByte) {
     const Scene scene = ReadSceneYaml((shipped / "scene.yaml").string());
     const std::string out = testing::MakeTempDir(std::string("render_regen_") + set);
     RenderOptions options;
-    options.max_frames = kRegeneratedFrames;
+    options.max_frames = RegeneratedFrames(set);
     options.num_threads = 2;
     options.overwrite = true;
     RenderDataset(scene, options, out);
@@ -58,7 +63,7 @@ TEST(TestImagesTest, FirstFramesRegenerateByteForByte) {
       const std::string cam = "cam" + std::to_string(c);
       const std::vector<std::string> regenerated = Pngs(fs::path(out) / cam);
       const std::vector<std::string> all = Pngs(shipped / cam);
-      ASSERT_EQ(regenerated.size(), static_cast<size_t>(kRegeneratedFrames));
+      ASSERT_EQ(regenerated.size(), static_cast<size_t>(RegeneratedFrames(set)));
       ASSERT_GE(all.size(), regenerated.size());
       for (const std::string& name : regenerated) {
         EXPECT_TRUE(ReadFileToString((fs::path(out) / cam / name).string()) ==
@@ -192,7 +197,7 @@ TEST(TestImagesTest, ShippedCornersAreProjectionsOfShippedPoses) {
       EXPECT_NEAR(std::stod(f[5]), expected.y(), 1e-9);
       ++count;
     }
-    EXPECT_GT(count, 300);
+    EXPECT_GT(count, 250);  // one frame of two 144-corner views at least
   }
 }
 
