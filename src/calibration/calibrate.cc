@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pair_models.h"
+#include "rig_graph.h"
 #include "trust_gates.h"
 #include "rigcal/pose/frame_sync.h"
 #include "rigcal/util/error.h"
@@ -127,9 +128,9 @@ void FillPlotData(const Camera& camera, const CameraObservations& obs,
 // Where a pair's recommended model was adjusted at pixel level with the
 // intrinsics refined, its intrinsics are the ones consistent with the
 // extrinsics written: they replace the per-camera calibration (each camera
-// takes them from the first such pair it belongs to).
-void AdoptAdjustedIntrinsics(CalibrationReport* report) {
-  std::vector<bool> adopted(report->cameras.size(), false);
+// takes them from the first such pair it belongs to, unless `adopted` says it has its
+// intrinsics from the rig's joint adjustment already).
+void AdoptAdjustedIntrinsics(std::vector<bool> adopted, CalibrationReport* report) {
   for (const PairReport& p : report->pairs) {
     const ModelReport* m = p.Recommended();
     if (m == nullptr || m->adjusted_cameras.size() != 2) continue;
@@ -335,11 +336,7 @@ void CalibrateOptions::Check() const {
 CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOptions& options) {
   options.Check();
   const int n = static_cast<int>(input.cameras.size());
-  if (n < 2) {
-    throw InputError(input.dataset, "",
-                     "has " + std::to_string(n) +
-                         " camera(s); extrinsic calibration needs at least two");
-  }
+  if (n < 1) throw InputError(input.dataset, "", "has no camera");
   if (options.camera_models.size() != 1 && static_cast<int>(options.camera_models.size()) != n) {
     throw InputError("", "--models",
                      "names " + std::to_string(options.camera_models.size()) +
@@ -387,20 +384,32 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
     pair_cameras[i].intrinsics_given = report.cameras[i].intrinsics_given;
     pair_cameras[i].vo = uses_vo[i] ? &vo[i] : nullptr;
   }
-  // Pairs in parallel (and, inside a pair, its models).
-  report.pairs.resize(n - 1);
-  Progress model_progress("calibrate", 3 * (n - 1), "models (A, B, C per camera pair)",
+  // The pairs of the camera graph: consecutive ones, and with three or more cameras every
+  // pair that sees a common board. Pairs in parallel (and, inside a pair, its models).
+  Eigen::MatrixXi any_board, common_board;
+  internal::CountCovisibility(pair_cameras, &any_board, &common_board);
+  const std::vector<std::pair<int, int>> pairs = internal::CandidatePairs(common_board);
+  const int num_pairs = static_cast<int>(pairs.size());
+  report.pairs.resize(num_pairs);
+  Progress model_progress("calibrate", 3 * num_pairs, "models (A, B, C per camera pair)",
                           options.show_progress);
-  ParallelFor(n - 1, threads, [&](int i) {
-    const std::string untrusted = UntrustedIntrinsics(report, i, i + 1);
+  // With three or more cameras the pixel-level work is done once, jointly (rig_graph.h): the
+  // pairs are compared at pose level.
+  CalibrateOptions pair_options = options;
+  if (n >= 3) pair_options.pixel_level = false;
+  ParallelFor(num_pairs, threads, [&](int i) {
+    const auto [a, b] = pairs[i];
+    const std::string untrusted = UntrustedIntrinsics(report, a, b);
     for (int k = 0; k < 3 && !untrusted.empty(); ++k) model_progress.Tick();
     report.pairs[i] =
         untrusted.empty()
-            ? internal::CalibratePair(input.targets, pair_cameras[i], pair_cameras[i + 1], options,
-                                      &model_progress)
-            : RefusedPair(i, i + 1, untrusted);
+            ? internal::CalibratePair(input.targets, pair_cameras[a], pair_cameras[b],
+                                      pair_options, &model_progress)
+            : RefusedPair(a, b, untrusted);
   });
-  AdoptAdjustedIntrinsics(&report);
+  std::vector<bool> adopted;
+  internal::BuildRig(input, options, pair_cameras, uses_vo, &report, &adopted);
+  AdoptAdjustedIntrinsics(adopted, &report);
   report.times.extrinsics_s = SecondsSince(t_extrinsics);
   return report;
 }

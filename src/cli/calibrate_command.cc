@@ -380,8 +380,15 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
       throw InputError((out / "camchain.yaml").string(), e.field(),
                        "cannot write an invalid camchain: " + e.problem());
     }
+    // A stereo file per pair that can be rectified: two cameras, or, in a larger rig, each
+    // pair that sees a common board (its transform is the rig's).
     for (size_t i = 0; i < report.pairs.size(); ++i) {
       const PairReport& p = report.pairs[i];
+      const bool rig = report.cameras.size() >= 3;
+      if (rig && !(report.rig.edges.at(i).common_board_frames > 0 &&
+                   RigTransform(report, p.camera_b, p.camera_a).has_value())) {
+        continue;
+      }
       files.emplace_back("stereo_" + report.cameras[p.camera_a].name + "_" +
                              report.cameras[p.camera_b].name + ".yaml",
                          StereoFileString(report, static_cast<int>(i)));
@@ -410,8 +417,11 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
     std::cerr << "rigcal calibrate: " << RefusalMessage(report) << "\n";
     return static_cast<int>(ExitCode::kUnobservable);
   }
-  std::printf("\nwrote %s: camchain.yaml, results.json, report.html, stereo_*.yaml\n",
-              out_dir.c_str());
+  const bool any_stereo = std::any_of(files.begin(), files.end(), [](const auto& f) {
+    return f.first.rfind("stereo_", 0) == 0;
+  });
+  std::printf("\nwrote %s: camchain.yaml, results.json, report.html%s\n", out_dir.c_str(),
+              any_stereo ? ", stereo_*.yaml" : "");
   std::printf("time: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s, report %.2f s\n",
               report.times.detection_s, report.times.intrinsics_s, report.times.extrinsics_s,
               std::chrono::duration<double>(Clock::now() - t_report).count());

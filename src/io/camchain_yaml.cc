@@ -279,6 +279,13 @@ std::string CamchainYamlToString(const Camchain& chain) {
         << "  distortion_model: " << in.distortion_model << "\n"
         << "  distortion_coeffs: " << FormatList(in.distortion_coeffs.data(), 4) << "\n"
         << "  resolution: [" << in.width << ", " << in.height << "]\n";
+    if (camera.cam_overlaps) {
+      out << "  cam_overlaps: [";
+      for (size_t i = 0; i < camera.cam_overlaps->size(); ++i) {
+        out << (i ? ", " : "") << (*camera.cam_overlaps)[i];
+      }
+      out << "]\n";
+    }
     if (camera.T_cn_cnm1) {
       const Eigen::Matrix4d m = camera.T_cn_cnm1->ToMatrix();
       out << "  T_cn_cnm1:\n";

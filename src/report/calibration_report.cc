@@ -41,6 +41,20 @@ const ModelReport* PairReport::Model(char m) const {
   return nullptr;
 }
 
+bool RigReport::AllConnected() const {
+  for (const RigCameraPose& c : cameras) {
+    if (!c.connected) return false;
+  }
+  return !cameras.empty();
+}
+
+const PairReport* CalibrationReport::FindPair(int a, int b) const {
+  for (const PairReport& p : pairs) {
+    if (p.camera_a == a && p.camera_b == b) return &p;
+  }
+  return nullptr;
+}
+
 bool CalibrationReport::AllPairsCalibrated() const {
   for (const PairReport& p : pairs) {
     if (!p.recommended) return false;
@@ -64,6 +78,12 @@ std::vector<std::string> CalibrationReport::Refusals() const {
       why.push_back(c.name + "'s intrinsics calibration failed" +
                     (c.intrinsics.reasons.empty() ? "" : ": " + c.intrinsics.reasons.front()));
     }
+  }
+  if (cameras.size() >= 3) {
+    // A rig: a pair without a model is no refusal while the graph connects its cameras
+    // otherwise; a camera the graph cannot connect is.
+    for (const std::string& d : rig.diagnosis) why.push_back(d);
+    return why;
   }
   for (const PairReport& p : pairs) {
     if (p.recommended || p.intrinsics_untrusted) continue;  // the camera line says why

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "format_util.h"
+#include "rigcal/geometry/covariance_propagation.h"
 
 namespace rigcal {
 
@@ -35,6 +36,53 @@ bool IsBad(ModelStatus s) {
 std::string IntrinsicsColumn(const CameraReport& c) {
   if (c.intrinsics_given) return "given";
   return std::string("calibrated, ") + IntrinsicsStatusName(c.intrinsics.status);
+}
+
+// The rig of three or more cameras: camera positions, the graph's edges, the cycles.
+std::string RigSection(const CalibrationReport& report, bool color) {
+  const RigReport& rig = report.rig;
+  auto name = [&](int i) { return report.cameras.at(i).name; };
+  std::string out = "\nrig   (reference " + name(rig.reference_camera) + "; " + rig.method + ")\n";
+  if (!rig.joint_summary.empty()) out += "  joint adjustment: " + rig.joint_summary + "\n";
+  out += Format("  %-8s %28s %8s %8s %9s  %s\n", "camera", "position in ref [x y z] mm",
+                "rot deg", "s_pos mm", "s_rot deg", "via");
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    const RigCameraPose& c = rig.cameras[i];
+    if (!c.connected) {
+      out += Format("  %-8s ", name(i).c_str()) + Paint("not connected", color, true) + "\n";
+      continue;
+    }
+    const Rigid3 T_ref_cam = c.T_cam_ref.Inverse();
+    const Matrix6d cov = InverseCovariance(c.T_cam_ref, c.cov);
+    const Eigen::Vector3d p = 1e3 * T_ref_cam.translation;
+    const double s_pos = 1e3 * std::sqrt(TranslationCovariance(T_ref_cam, cov).trace());
+    const double s_rot = std::sqrt(c.cov.topLeftCorner<3, 3>().trace()) * 180.0 / M_PI;
+    out += Format("  %-8s [%8.2f %8.2f %8.2f] %8.3f %8s %9s  %s\n", name(i).c_str(), p.x(),
+                  p.y(), p.z(), RotationAngle(c.T_cam_ref) * 180.0 / M_PI,
+                  Num(s_pos, "%.4f").c_str(), Num(s_rot, "%.5f").c_str(), c.via.c_str());
+  }
+  out += "  edges (recommended model, s_t mm; * spanning tree, + joins the parts):";
+  for (const RigEdgeReport& e : rig.edges) {
+    out += Format(" %s-%s ", name(e.camera_a).c_str(), name(e.camera_b).c_str()) +
+           (e.model ? Format("%c %.3f%s%s", e.model, 1e3 * e.sigma_t_m, e.in_tree ? "*" : "",
+                             e.attaches ? "+" : "")
+                    : std::string("none")) +
+           ";";
+  }
+  out += "\n";
+  for (const RigCycleReport& c : rig.cycles) {
+    std::string path;
+    for (int k : c.cameras) path += name(k) + " -> ";
+    path += name(c.cameras.front());
+    const std::string verdict = c.flagged ? Paint("beyond 3 sigma: an edge is wrong", color, true)
+                                          : std::string("within 3 sigma");
+    out += Format("  cycle %s: %.4f deg, %.3f mm (sigma %.4f deg, %.3f mm), d2 %.1f / %.1f ",
+                  path.c_str(), c.rotation_deg, 1e3 * c.translation_m, c.sigma_rotation_deg,
+                  1e3 * c.sigma_translation_m, c.mahalanobis2, c.threshold) +
+           verdict + "\n";
+  }
+  for (const std::string& n : rig.notes) out += "  note: " + n + "\n";
+  return out;
 }
 
 }  // namespace
@@ -107,6 +155,7 @@ std::string ConsoleSummary(const CalibrationReport& report, bool color, bool inc
     out += p.recommendation + "\n";
     for (const std::string& n : p.notes) out += "  note: " + n + "\n";
   }
+  if (report.cameras.size() >= 3) out += RigSection(report, color);
   const std::vector<std::string> refusals = report.Refusals();
   if (!refusals.empty()) {
     out += "\n" + Paint("no calibration written:", color, true) + "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "format_util.h"
+#include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/report/plots.h"
 
 namespace rigcal {
@@ -161,6 +162,144 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
   return h + "</div>\n";
 }
 
+// Camera positions and viewing directions of the rig in one plane of the reference camera's
+// frame (axes u, v: 0 = x, 1 = y, 2 = z), as inline SVG.
+std::string RigViewSvg(const CalibrationReport& report, int u, int v, const std::string& title) {
+  const RigReport& rig = report.rig;
+  std::vector<int> shown;
+  std::vector<Eigen::Vector3d> pos, dir;
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    if (!rig.cameras[i].connected) continue;
+    const Rigid3 T_ref_cam = rig.cameras[i].T_cam_ref.Inverse();
+    shown.push_back(static_cast<int>(i));
+    pos.push_back(T_ref_cam.translation);
+    dir.push_back(T_ref_cam.RotationMatrix().col(2));
+  }
+  double extent = 0.05;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3d& p : pos) centre += Eigen::Vector2d(p[u], p[v]) / pos.size();
+  for (const Eigen::Vector3d& p : pos) {
+    extent = std::max(extent, (Eigen::Vector2d(p[u], p[v]) - centre).cwiseAbs().maxCoeff());
+  }
+  const double size = 360, half = size / 2, scale = 0.5 * half / extent, arrow = 0.45 * half;
+  const char* names = "xyz";
+  std::string h = Format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+                         "style=\"border:1px solid #ddd;margin:4px;font:12px sans-serif\">",
+                         size, size + 20);
+  h += "<text x=\"6\" y=\"16\" font-weight=\"bold\">" + Escape(title) + "</text>";
+  h += Format("<text x=\"6\" y=\"%.0f\">%c right, %c down; %.0f mm per grid square</text>",
+              size + 14, names[u], names[v], 1e3 * extent / 2);
+  for (int g = -2; g <= 2; ++g) {  // grid: extent / 2 per square
+    const double o = half + g * scale * extent / 2;
+    h += Format("<line x1=\"%.1f\" y1=\"24\" x2=\"%.1f\" y2=\"%.0f\" stroke=\"#eee\"/>", o, o, size);
+    h += Format("<line x1=\"0\" y1=\"%.1f\" x2=\"%.0f\" y2=\"%.1f\" stroke=\"#eee\"/>", o, size, o);
+  }
+  for (size_t k = 0; k < shown.size(); ++k) {
+    const double x = half + scale * (pos[k][u] - centre.x());
+    const double y = half + scale * (pos[k][v] - centre.y());
+    const double dx = arrow * dir[k][u], dy = arrow * dir[k][v];
+    const RigCameraPose& c = rig.cameras[shown[k]];
+    const double s_pos = 1e3 * std::sqrt(
+        TranslationCovariance(c.T_cam_ref.Inverse(), InverseCovariance(c.T_cam_ref, c.cov)).trace());
+    const char* colour = shown[k] == rig.reference_camera ? "#b00000" : "#1f4e9a";
+    h += Format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                "stroke-width=\"2\"/><circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/>",
+                x, y, x + dx, y + dy, colour, x, y, colour);
+    h += Format("<text x=\"%.1f\" y=\"%.1f\">", x + 7, y - 6) +
+         Escape(report.cameras[shown[k]].name) +
+         (shown[k] == rig.reference_camera ? std::string(" (ref)")
+                                           : Format(" &#963; %.3f mm", s_pos)) +
+         "</text>";
+  }
+  return h + "</svg>";
+}
+
+std::string RigSection(const CalibrationReport& report) {
+  const RigReport& rig = report.rig;
+  const int n = static_cast<int>(report.cameras.size());
+  auto name = [&](int i) { return Escape(report.cameras.at(i).name); };
+  std::string h = "<h2 id=\"rig\">Rig</h2>\n<p>Reference camera " + name(rig.reference_camera) +
+                  "; " + Escape(rig.method) + ".</p>\n";
+  if (!rig.joint_summary.empty()) {
+    h += "<p>Joint adjustment: " + Escape(rig.joint_summary) + ".</p>\n";
+  }
+  for (const std::string& d : rig.diagnosis) h += "<p class=\"note\">" + Escape(d) + "</p>\n";
+  for (const std::string& note : rig.notes) h += "<p class=\"note\">" + Escape(note) + "</p>\n";
+  h += "<div>" + RigViewSvg(report, 0, 2, "Top view (reference x-z plane)") +
+       RigViewSvg(report, 2, 1, "Side view (reference z-y plane)") + "</div>\n";
+  h += "<table><tr><th>camera</th><th>position in ref [x y z] mm</th><th>&#963; position "
+       "mm</th><th>&#963; rotation deg</th><th>via</th></tr>\n";
+  for (int i = 0; i < n; ++i) {
+    const RigCameraPose& c = rig.cameras[i];
+    if (!c.connected) {
+      h += "<tr><td>" + name(i) + "</td><td class=\"bad\" colspan=\"4\">not connected</td></tr>\n";
+      continue;
+    }
+    const Rigid3 T_ref_cam = c.T_cam_ref.Inverse();
+    const Eigen::Vector3d p = 1e3 * T_ref_cam.translation;
+    const double s_pos = 1e3 * std::sqrt(
+        TranslationCovariance(T_ref_cam, InverseCovariance(c.T_cam_ref, c.cov)).trace());
+    const double s_rot = std::sqrt(c.cov.topLeftCorner<3, 3>().trace()) * internal::kRadToDeg;
+    h += "<tr><td>" + name(i) + Format("</td><td>[%.2f %.2f %.2f]</td><td>%s</td><td>%s</td><td>",
+                                       p.x(), p.y(), p.z(), Num(s_pos, "%.4f").c_str(),
+                                       Num(s_rot, "%.5f").c_str()) +
+         Escape(c.via) + "</td></tr>\n";
+  }
+  h += "</table>\n<h3>Co-visibility (frames in which both cameras see a common board)</h3>\n<table><tr><th></th>";
+  for (int j = 0; j < n; ++j) h += "<th>" + name(j) + "</th>";
+  h += "</tr>\n";
+  int most = 1;
+  for (int i = 0; i < rig.covisibility.rows(); ++i) most = std::max(most, rig.covisibility(i, i));
+  for (int i = 0; i < rig.covisibility.rows(); ++i) {
+    h += "<tr><th>" + name(i) + "</th>";
+    for (int j = 0; j < rig.covisibility.cols(); ++j) {
+      const int c = rig.covisibility(i, j);
+      const int shade = 255 - static_cast<int>(120.0 * c / most);
+      h += Format("<td style=\"background:rgb(%d,%d,255);text-align:right\">%d</td>", shade, shade, c);
+    }
+    h += "</tr>\n";
+  }
+  h += "</table>\n<h3>Camera graph</h3>\n<p>One edge per estimated pair, weighted by its "
+       "recommended model's s<sub>t</sub> = sqrt(trace Cov(t)); the spanning tree of the lowest "
+       "weights initialises the rig; an edge that joins parts without a common board view "
+       "enters the solution directly.</p>\n<table><tr><th>pair</th><th>frames both see a "
+       "board</th><th>common board</th><th>model</th><th>s<sub>t</sub> mm</th><th>&#963; rot "
+       "deg</th><th>Table I &#963;|&#958;| mm</th><th>tree</th><th>joins parts</th></tr>\n";
+  for (const RigEdgeReport& e : rig.edges) {
+    h += "<tr><td>" + name(e.camera_a) + " &ndash; " + name(e.camera_b) +
+         Format("</td><td>%d</td><td>%d</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s"
+                "</td><td>%s</td></tr>\n",
+                e.covisible_frames, e.common_board_frames,
+                e.model ? std::string(1, e.model).c_str() : "none",
+                Num(1e3 * e.sigma_t_m, "%.4f").c_str(), Num(e.sigma_rot_deg, "%.5f").c_str(),
+                Num(1e3 * e.predicted_sigma_xi_m, "%.4f").c_str(), e.in_tree ? "yes" : "",
+                e.attaches ? "yes" : "");
+  }
+  h += "</table>\n";
+  if (!rig.cycles.empty()) {
+    h += "<h3>Cycle checks</h3>\n<p>The pairs' own estimates composed around each cycle of the "
+         "graph; d&sup2; = &#948;<sup>T</sup> Cov<sup>-1</sup> &#948; is chi-square with 6 "
+         "degrees of freedom when every edge is right (edges taken as independent). A cycle "
+         "beyond the 3-sigma level points at a bad edge.</p>\n<table><tr><th>cycle</th><th>rot "
+         "deg</th><th>trans mm</th><th>&#963; rot deg</th><th>&#963; trans mm</th><th>d&sup2;</th>"
+         "<th>3-sigma level</th><th>verdict</th></tr>\n";
+    for (const RigCycleReport& c : rig.cycles) {
+      std::string path;
+      for (int k : c.cameras) path += name(k) + " &rarr; ";
+      path += name(c.cameras.front());
+      h += "<tr><td>" + path +
+           Format("</td><td>%.4f</td><td>%.3f</td><td>%.4f</td><td>%.3f</td><td>%.2f</td><td>%.2f"
+                  "</td>",
+                  c.rotation_deg, 1e3 * c.translation_m, c.sigma_rotation_deg,
+                  1e3 * c.sigma_translation_m, c.mahalanobis2, c.threshold) +
+           (c.flagged ? "<td class=\"bad\">beyond 3 sigma</td>" : "<td>consistent</td>") +
+           "</tr>\n";
+    }
+    h += "</table>\n";
+  }
+  return h;
+}
+
 }  // namespace
 
 std::string Base64Encode(const std::string& bytes) {
@@ -209,13 +348,18 @@ std::string HtmlReportString(const CalibrationReport& report) {
               report.times.detection_s, report.times.intrinsics_s, report.times.extrinsics_s);
   h += "<h2>Cameras</h2>\n";
   for (const CameraReport& c : report.cameras) h += CameraSection(c);
-  h += "<h2>Extrinsics: the three geometric models</h2>\n"
+  if (report.pairs.empty()) {
+    h += "<p>One camera: an intrinsics calibration, no extrinsics.</p>\n";
+  } else {
+    h += "<h2>Extrinsics: the three geometric models</h2>\n"
        "<p>Model A (AX=B) uses frames where both cameras see one board; Model B (AX=YB) each "
        "camera's own board with the board-to-board transform as a second unknown; Model C "
        "(AX=XB) each camera's relative motions. &sigma;|&xi;| estimator is from the "
        "maximum-likelihood covariance; Table I is the paper's first-order closed form on the "
        "same data, which omits correlations.</p>\n";
+  }
   for (const PairReport& p : report.pairs) h += PairSection(report, p);
+  if (report.cameras.size() >= 3) h += RigSection(report);
   if (!report.warnings.empty()) {
     h += "<h2>Warnings</h2><ul>";
     for (const auto& w : report.warnings) h += "<li>" + Escape(w) + "</li>";

@@ -169,6 +169,92 @@ Json ModelJson(const ModelReport& m) {
   return j;
 }
 
+Json PoseSigmas(const Rigid3& T, const Matrix6d& cov, Json* sigma_trans) {
+  const Eigen::Matrix3d cov_t = TranslationCovariance(T, cov);
+  Json sr = Json::array(), st = Json::array();
+  for (int i = 0; i < 3; ++i) {
+    sr.push_back(Number(std::sqrt(cov(i, i)) * kRadToDeg));
+    st.push_back(Number(std::sqrt(cov_t(i, i))));
+  }
+  *sigma_trans = st;
+  return sr;
+}
+
+Json RigJson(const CalibrationReport& report) {
+  const RigReport& rig = report.rig;
+  auto name = [&](int i) { return report.cameras.at(i).name; };
+  Json j;
+  j["reference"] = name(rig.reference_camera);
+  j["method"] = rig.method;
+  j["conventions"] =
+      "T_cam_ref maps points of the reference camera into the camera; cov is 6x6 over "
+      "[omega; v] (rad, m) of a left perturbation T = exp(delta) * T_hat of T_cam_ref; "
+      "joint_cov stacks the cameras of joint_cov_order, 6 rows each";
+  Json cams = Json::array();
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    const RigCameraPose& c = rig.cameras[i];
+    Json cj;
+    cj["name"] = name(static_cast<int>(i));
+    cj["connected"] = c.connected;
+    cj["via"] = c.via;
+    if (c.connected) {
+      cj["T_cam_ref"] = MatrixJson(c.T_cam_ref.ToMatrix());
+      cj["cov"] = MatrixJson(c.cov);
+      Json st;
+      cj["sigma_rot_deg"] = PoseSigmas(c.T_cam_ref, c.cov, &st);
+      cj["sigma_trans_m"] = st;
+    }
+    cams.push_back(cj);
+  }
+  j["cameras"] = cams;
+  Json order = Json::array();
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    if (static_cast<int>(i) != rig.reference_camera) order.push_back(name(static_cast<int>(i)));
+  }
+  j["joint_cov_order"] = order;
+  j["joint_cov"] = rig.cov.size() > 0 ? MatrixJson(rig.cov) : Json(nullptr);
+  Json covis = Json::array();
+  for (int r = 0; r < rig.covisibility.rows(); ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < rig.covisibility.cols(); ++c) row.push_back(rig.covisibility(r, c));
+    covis.push_back(row);
+  }
+  Json edges = Json::array();
+  for (const RigEdgeReport& e : rig.edges) {
+    edges.push_back({{"from", name(e.camera_a)},
+                     {"to", name(e.camera_b)},
+                     {"model", e.model ? Json(std::string(1, e.model)) : Json(nullptr)},
+                     {"covisible_frames", e.covisible_frames},
+                     {"common_board_frames", e.common_board_frames},
+                     {"sigma_t_m", Number(e.sigma_t_m)},
+                     {"sigma_rot_deg", Number(e.sigma_rot_deg)},
+                     {"predicted_sigma_xi_m", Number(e.predicted_sigma_xi_m)},
+                     {"in_tree", e.in_tree},
+                     {"attaches", e.attaches}});
+  }
+  j["graph"] = {{"covisibility", covis}, {"edges", edges}};
+  j["joint_adjustment"] = {{"run", rig.joint_run},
+                           {"summary", rig.joint_summary},
+                           {"rejected_views", rig.joint_rejected_views}};
+  Json cycles = Json::array();
+  for (const RigCycleReport& c : rig.cycles) {
+    Json names = Json::array();
+    for (int k : c.cameras) names.push_back(name(k));
+    cycles.push_back({{"cameras", names},
+                      {"rotation_deg", Number(c.rotation_deg)},
+                      {"translation_m", Number(c.translation_m)},
+                      {"sigma_rotation_deg", Number(c.sigma_rotation_deg)},
+                      {"sigma_translation_m", Number(c.sigma_translation_m)},
+                      {"mahalanobis2", Number(c.mahalanobis2)},
+                      {"threshold", Number(c.threshold)},
+                      {"flagged", c.flagged}});
+  }
+  j["cycles"] = cycles;
+  j["diagnosis"] = rig.diagnosis;
+  j["notes"] = rig.notes;
+  return j;
+}
+
 }  // namespace
 
 Rigid3 ToCnCnm1(const EstimationResult& estimate) { return estimate.T_a_b.Inverse(); }
@@ -204,6 +290,7 @@ std::string ResultsJsonString(const CalibrationReport& report) {
     pairs.push_back(pj);
   }
   j["pairs"] = pairs;
+  j["rig"] = RigJson(report);
   const std::vector<std::string> refusals = report.Refusals();
   j["calibration_written"] = refusals.empty();
   j["refusals"] = refusals;
@@ -215,24 +302,58 @@ std::string ResultsJsonString(const CalibrationReport& report) {
 
 Camchain CamchainFromReport(const CalibrationReport& report) {
   Camchain chain;
-  for (const CameraReport& c : report.cameras) {
+  const RigReport& rig = report.rig;
+  const int n = static_cast<int>(report.cameras.size());
+  for (int i = 0; i < n; ++i) {
     CamchainCamera cc;
-    cc.intrinsics = FromCamera(c.camera);
+    cc.intrinsics = FromCamera(report.cameras[i].camera);
+    std::vector<int> overlaps;
+    for (int j = 0; j < rig.covisibility.rows() && j < n; ++j) {
+      if (j != i && rig.covisibility(i, j) > 0) overlaps.push_back(j);
+    }
+    cc.cam_overlaps = overlaps;
     chain.cameras.push_back(cc);
   }
-  for (const PairReport& p : report.pairs) {
-    const ModelReport* m = p.Recommended();
-    if (m == nullptr) continue;
-    chain.cameras.at(p.camera_b).T_cn_cnm1 = ToCnCnm1(m->estimate);
+  if (rig.cameras.size() != report.cameras.size()) {
+    // A report without its rig (assembled by hand): the consecutive pairs' recommendations.
+    for (const PairReport& p : report.pairs) {
+      const ModelReport* m = p.Recommended();
+      if (m != nullptr && p.camera_b == p.camera_a + 1) {
+        chain.cameras.at(p.camera_b).T_cn_cnm1 = ToCnCnm1(m->estimate);
+      }
+    }
+    return chain;
+  }
+  // Kalibr's chained form: T_cn_cnm1 = T_cn_ref * T_cnm1_ref^-1 (the reference is cam0).
+  for (int i = 1; i < n && i < static_cast<int>(rig.cameras.size()); ++i) {
+    const RigCameraPose& c = rig.cameras[i];
+    const RigCameraPose& prev = rig.cameras[i - 1];
+    if (!c.connected || !prev.connected) continue;
+    chain.cameras[i].T_cn_cnm1 =
+        i - 1 == rig.reference_camera ? c.T_cam_ref : c.T_cam_ref * prev.T_cam_ref.Inverse();
   }
   return chain;
+}
+
+std::optional<Rigid3> RigTransform(const CalibrationReport& report, int to, int from) {
+  const RigReport& rig = report.rig;
+  if (to >= static_cast<int>(rig.cameras.size()) || from >= static_cast<int>(rig.cameras.size()) ||
+      !rig.cameras[to].connected || !rig.cameras[from].connected) {
+    return std::nullopt;
+  }
+  if (from == rig.reference_camera) return rig.cameras[to].T_cam_ref;
+  return rig.cameras[to].T_cam_ref * rig.cameras[from].T_cam_ref.Inverse();
 }
 
 std::string StereoFileString(const CalibrationReport& report, int pair_index) {
   const PairReport& p = report.pairs.at(pair_index);
   const ModelReport* m = p.Recommended();
-  RIGCAL_CHECK(m != nullptr) << "pair " << pair_index << " has no recommended model";
-  const Rigid3 T = ToCnCnm1(m->estimate);
+  // With three or more cameras the pair's transform is the rig's (joint) one.
+  const bool from_rig = report.cameras.size() >= 3;
+  const std::optional<Rigid3> rig_T = RigTransform(report, p.camera_b, p.camera_a);
+  RIGCAL_CHECK(from_rig ? rig_T.has_value() : m != nullptr)
+      << "pair " << pair_index << " has no calibration";
+  const Rigid3 T = from_rig ? *rig_T : ToCnCnm1(m->estimate);
   const Camera& a = report.cameras.at(p.camera_a).camera;
   const Camera& b = report.cameras.at(p.camera_b).camera;
   // cv::FileStorage's YAML layout, written by hand so that the report module
@@ -273,7 +394,7 @@ std::string StereoFileString(const CalibrationReport& report, int pair_index) {
   matrix("D2", D(b));
   matrix("R", T.RotationMatrix());
   matrix("T", T.translation);
-  out += std::string("model: ") + m->model + "\n";
+  out += std::string("model: ") + (from_rig ? std::string("rig") : std::string(1, m->model)) + "\n";
   return out;
 }
 

@@ -39,3 +39,15 @@ rigcal_add_test(calibration trust_gates_test
 target_include_directories(calibration_trust_gates_test PRIVATE ${PROJECT_SOURCE_DIR}/src/calibration)
 set_tests_properties(calibration/trust_gates_test PROPERTIES
   FIXTURES_REQUIRED "rendered_stereo_aprilgrid;rendered_trust_translation_only;rendered_trust_board_copies;rendered_trust_moved_board;rendered_trust_smooth_stereo")
+
+# N-camera rigs (issue 17): the camera graph's pieces, and `rigcal calibrate` on the
+# multi-camera renders (surround, mixed line, visual-odometry rear camera), one-camera sets.
+rigcal_add_test(calibration rig_graph_test
+  SRCS rig_graph_test.cc
+  DEPS rigcal_calibration)
+target_include_directories(calibration_rig_graph_test PRIVATE ${PROJECT_SOURCE_DIR}/src/calibration)
+rigcal_add_test(calibration multicam_test
+  SRCS multicam_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_render rigcal_io)
+set_tests_properties(calibration/multicam_test PROPERTIES
+  FIXTURES_REQUIRED "rendered_surround_aprilgrid;rendered_line_mixed;rendered_rig_board_and_scene")

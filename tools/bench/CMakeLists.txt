@@ -62,3 +62,12 @@ target_compile_definitions(bench_scale PRIVATE RIGCAL_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(bench_scale rigcal)
 rigcal_set_warnings(bench_scale)
 set_target_properties(bench_scale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench_multicam: the joint N-camera calibration against two-camera calibrations composed along
+# the folder order, on the shipped multi-camera scenes (accuracy, NEES), and the time of
+# 4 cameras x 200 frames.
+add_executable(bench_multicam bench_multicam.cc)
+target_link_libraries(bench_multicam PRIVATE rigcal_calibration rigcal_render rigcal_report)
+target_compile_definitions(bench_multicam PRIVATE RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rigcal_set_warnings(bench_multicam)
+set_target_properties(bench_multicam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -51,6 +51,9 @@ struct CamchainCamera {
   // T_cam(n)_cam(n-1): maps points in cam(n-1)'s frame into cam(n)'s. Must be
   // empty for cam0; may be empty for n >= 1 when the extrinsics are unknown.
   std::optional<Rigid3> T_cn_cnm1;
+  // Kalibr's cam_overlaps: the cameras that see a board together with this one. Written when
+  // set; ignored on read.
+  std::optional<std::vector<int>> cam_overlaps;
 };
 
 struct Camchain {

@@ -154,8 +154,8 @@ struct CameraReport {
 };
 
 struct PairReport {
-  int camera_a = 0;  // cam(n-1)
-  int camera_b = 1;  // cam(n)
+  int camera_a = 0;  // the lower camera index (cam(n-1) for a consecutive pair)
+  int camera_b = 1;  // the higher one
   std::vector<ModelReport> models;  // A, B, C in that order
   char recommended = 0;             // 'A', 'B', 'C', or 0 when no model is usable
   // Set when each camera sees its own print of one board (same tag ids): camera b's copy
@@ -178,16 +178,83 @@ struct StageTimes {
   double report_s = 0.0;
 };
 
+// One edge of the camera graph: a pair of cameras and what its models found.
+struct RigEdgeReport {
+  int camera_a = 0, camera_b = 0;  // a < b
+  int pair = -1;                   // index into CalibrationReport::pairs
+  char model = 0;                  // the pair's recommended model; 0: none (no edge)
+  // Frames in which both cameras see a board (any), and a common board.
+  int covisible_frames = 0;
+  int common_board_frames = 0;
+  // The edge's weight, the recommended model's s_t = sqrt(trace Cov(t)) (m), and its rotation
+  // sigma sqrt(trace Cov(omega)) (deg); Table I's sigma of |xi| beside them (m).
+  double sigma_t_m = std::numeric_limits<double>::infinity();
+  double sigma_rot_deg = std::numeric_limits<double>::infinity();
+  double predicted_sigma_xi_m = std::numeric_limits<double>::quiet_NaN();
+  bool in_tree = false;    // in the spanning tree of the initialisation
+  bool attaches = false;   // joins two parts of the rig that share no board view (its model's
+                           // estimate enters the solution directly)
+};
+
+// One cycle of the graph: the pairs' own estimates composed around it should give the identity.
+struct RigCycleReport {
+  std::vector<int> cameras;  // c0 -> c1 -> ... -> c(k-1) -> c0
+  double rotation_deg = 0.0, translation_m = 0.0;              // |omega|, |v| of Log(T)
+  double sigma_rotation_deg = 0.0, sigma_translation_m = 0.0;  // sqrt(trace) of its blocks
+  double mahalanobis2 = 0.0;  // delta^T Cov^-1 delta, chi2 with 6 dof if the edges are right
+  double threshold = 0.0;     // chi2(6) at the 3-sigma level (p = 0.0027)
+  bool flagged = false;       // mahalanobis2 > threshold: an edge of the cycle is wrong
+};
+
+struct RigCameraPose {
+  bool connected = false;
+  Rigid3 T_cam_ref;  // maps the reference camera's points into this camera's
+  // 6x6 left-perturbation covariance over [omega; v] (rad, m); zero for the reference.
+  Matrix6d cov = Matrix6d::Zero();
+  std::string via;  // how it was estimated: "reference", "joint adjustment", "cam1 -> cam3 (Model C)"
+};
+
+// The rig as a whole. One camera: the reference alone. Two: the pair's recommended model.
+// Three or more: the camera graph, a joint pixel-level adjustment of every camera linked by
+// board views, cameras linked only by motions (Model C) attached through their best edge,
+// and the cycle checks.
+struct RigReport {
+  int reference_camera = 0;
+  std::string method;
+  std::vector<RigCameraPose> cameras;  // one per camera
+  // Joint covariance of the cameras other than the reference, in camera order (6 per camera,
+  // [omega; v] of T_cam_ref). Empty when some camera is not connected.
+  Eigen::MatrixXd cov;
+  std::vector<RigEdgeReport> edges;
+  std::vector<RigCycleReport> cycles;
+  // covisibility(i, j): frames in which cameras i and j see a common board; (i, i): frames in
+  // which camera i sees one (board odometry cameras; zero for visual odometry).
+  Eigen::MatrixXi covisibility;
+  // The joint adjustment (three or more cameras).
+  bool joint_run = false;
+  std::string joint_summary;  // one line: cameras, frames, corners, RMS, chi2/dof, topology
+  std::vector<std::string> joint_rejected_views;
+  std::vector<std::string> diagnosis;  // one per camera that could not be connected
+  std::vector<std::string> notes;
+
+  bool AllConnected() const;
+};
+
 struct CalibrationReport {
   std::string dataset;      // dataset folder or observations folder
   std::string target_file;  // target.yaml used
   std::vector<CameraReport> cameras;
-  std::vector<PairReport> pairs;  // pairs[i]: cam(i) -> cam(i+1)
+  // Every pair that was estimated: the consecutive pairs cam(i) -> cam(i+1) and, with three or
+  // more cameras, every other pair whose cameras see a common board; sorted by (a, b).
+  std::vector<PairReport> pairs;
+  RigReport rig;
   std::vector<std::string> warnings;  // skipped files, frames only some cameras have, ...
   StageTimes times;
 
   // True when every pair has a recommended model.
   bool AllPairsCalibrated() const;
+  // The pair of cameras (a, b), a < b, or nullptr when it was not estimated.
+  const PairReport* FindPair(int a, int b) const;
   // Why no calibration may be written (exit status 3), one sentence each: cameras whose
   // intrinsics are unobservable, pairs without a usable model. Empty when all is well.
   std::vector<std::string> Refusals() const;

@@ -6,13 +6,17 @@
 //    xi_norm_m, sigma_xi_norm_m {estimator, predicted}, the number of
 //    measurements, chi2 per dof, rejected measurements and the observability
 //    diagnosis; and the recommended model.
-//  - camchain.yaml: Kalibr format, extrinsics from each pair's recommended model.
+//    The rig: reference camera, every camera's T_cam_ref with the joint covariance, the
+//    camera graph (edges, models, weights, co-visibility) and the cycle checks.
+//  - camchain.yaml: Kalibr format, extrinsics from the rig (T_cn_cnm1 chained in camera
+//    order) with cam_overlaps.
 //  - the OpenCV-style stereo file (cv::FileStorage YAML): R, T (T_cam1_cam0,
 //    as cv::stereoCalibrate returns), K1, D1, K2, D2, image size.
 // Non-finite numbers (unobservable directions) are written as JSON null.
 // Output is deterministic: the same report gives byte-identical files.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "rigcal/io/camchain_yaml.h"
@@ -23,13 +27,18 @@ namespace rigcal {
 // results.json content.
 std::string ResultsJsonString(const CalibrationReport& report);
 
-// Camchain of the recommended extrinsics; pairs without a recommendation get
-// no T_cn_cnm1.
+// Camchain of the rig's extrinsics (two cameras: the pair's recommended model); a camera
+// that is not connected, or whose predecessor is not, gets no T_cn_cnm1. cam_overlaps lists
+// the cameras that see a board in the same frames.
 Camchain CamchainFromReport(const CalibrationReport& report);
+
+// The rig's transform mapping camera `from` into camera `to`, when both are connected.
+std::optional<Rigid3> RigTransform(const CalibrationReport& report, int to, int from);
 
 // OpenCV-style stereo calibration of pair `pair_index` (cameras a -> b):
 // R and T map camera a's points into camera b (T_cn_cnm1), as
-// cv::stereoCalibrate. Throws CheckError when the pair has no recommendation.
+// cv::stereoCalibrate: the pair's recommended model with two cameras, the rig's transform
+// with three or more. Throws CheckError when there is none.
 std::string StereoFileString(const CalibrationReport& report, int pair_index);
 
 // T_cn_cnm1 and its covariance from an estimator's T_a_b and covariance.

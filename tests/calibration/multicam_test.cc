@@ -1,0 +1,261 @@
+// N-camera rigs (issue 17): the camera graph, the joint adjustment, cameras attached through
+// motions only, the cycle checks, one-camera datasets and a camera that cannot be connected.
+// Renders: test_images/surround_aprilgrid (4 cameras 90 deg apart, consecutive folders share
+// no board), line_mixed (pinhole / fisheye / pinhole in a line), rig_board_and_scene (a stereo
+// pair with boards and a rear camera on visual odometry), made in full at test time.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include "calibrate_test_util.h"
+#include "rigcal/calibration/calibrate.h"
+#include "rigcal/io/camchain_yaml.h"
+#include "rigcal/render/observe.h"
+#include "rigcal/render/scene.h"
+#include "rigcal/util/atomic_file.h"
+#include "testing/test_util.h"
+
+namespace rigcal {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace calibrate_test;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// T_camk_cam0 of every camera from a set's groundtruth/camchain.yaml (chained T_cn_cnm1).
+std::vector<Rigid3> TrueRig(const std::string& set_dir) {
+  const Camchain gt = ReadCamchainYaml(set_dir + "/groundtruth/camchain.yaml");
+  std::vector<Rigid3> T(gt.cameras.size());
+  for (size_t k = 1; k < T.size(); ++k) T[k] = *gt.cameras[k].T_cn_cnm1 * T[k - 1];
+  return T;
+}
+
+struct PoseCheck {
+  double trans_mm = 0, rot_deg = 0, sigma_trans_mm = 0, sigma_rot_deg = 0;
+};
+
+// Error of results.json's rig camera against the truth, with its own sigmas
+// (sqrt of the trace of the rotation and translation blocks of its covariance).
+PoseCheck CheckCamera(const Json& camera, const Rigid3& truth) {
+  const Rigid3 T = JsonTransform(camera["T_cam_ref"]);
+  const Vector6d e = LogSE3(T * truth.Inverse());
+  PoseCheck c;
+  c.rot_deg = e.head<3>().norm() * kRadToDeg;
+  c.trans_mm = 1e3 * (T * truth.Inverse()).translation.norm();
+  double rot = 0, trans = 0;
+  for (int i = 0; i < 3; ++i) {
+    rot += camera["cov"][i][i].get<double>();
+    trans += camera["cov"][i + 3][i + 3].get<double>();
+  }
+  c.sigma_rot_deg = std::sqrt(rot) * kRadToDeg;
+  c.sigma_trans_mm = 1e3 * std::sqrt(trans);
+  return c;
+}
+
+const Json* FindEdge(const Json& rig, const std::string& a, const std::string& b) {
+  for (const Json& e : rig["graph"]["edges"]) {
+    if (e["from"] == a && e["to"] == b) return &e;
+  }
+  return nullptr;
+}
+
+TEST(MultiCamera, SurroundRigJointSolutionWithinToleranceOfTheTruth) {
+  const std::string set = Rendered("surround_aprilgrid");
+  const std::string out = testing::MakeTempDir("multicam_surround");
+  const Outcome r = Calibrate({set, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("joint adjustment: cam0, cam1, cam2, cam3"), std::string::npos) << r.out;
+  const Json rig = ReadJson(out + "/results.json")["rig"];
+  EXPECT_TRUE(rig["joint_adjustment"]["run"].get<bool>());
+  const std::vector<Rigid3> truth = TrueRig(set);
+  for (int k = 1; k < 4; ++k) {
+    const Json& cam = rig["cameras"][k];
+    ASSERT_TRUE(cam["connected"].get<bool>()) << k;
+    EXPECT_EQ(cam["via"], "joint adjustment");
+    const PoseCheck c = CheckCamera(cam, truth[k]);
+    EXPECT_LT(c.trans_mm, std::max(0.1, 3 * c.sigma_trans_mm)) << "cam" << k;
+    EXPECT_LT(c.rot_deg, std::max(0.005, 3 * c.sigma_rot_deg)) << "cam" << k;
+    // The sigmas are those of 40 frames of sub-0.05 px corners: tens of micrometres.
+    EXPECT_LT(c.sigma_trans_mm, 0.1) << "cam" << k;
+    EXPECT_GT(c.sigma_trans_mm, 0.005) << "cam" << k;
+  }
+  // The graph: all six pairs (four share a board, the two consecutive ones front/back and
+  // left/right do not: Models B and C only), three independent cycles, none flagged.
+  ASSERT_EQ(rig["graph"]["edges"].size(), 6u);
+  for (const auto& [a, b, common] : std::vector<std::tuple<std::string, std::string, bool>>{
+           {"cam0", "cam1", false}, {"cam0", "cam2", true}, {"cam0", "cam3", true},
+           {"cam1", "cam2", true}, {"cam1", "cam3", true}, {"cam2", "cam3", false}}) {
+    const Json* e = FindEdge(rig, a, b);
+    ASSERT_NE(e, nullptr) << a << "-" << b;
+    EXPECT_EQ((*e)["common_board_frames"].get<int>() > 0, common) << a << "-" << b;
+    EXPECT_FALSE((*e)["model"].is_null()) << a << "-" << b;
+  }
+  ASSERT_EQ(rig["cycles"].size(), 3u);
+  for (const Json& c : rig["cycles"]) {
+    EXPECT_FALSE(c["flagged"].get<bool>()) << c.dump();
+    EXPECT_LT(c["mahalanobis2"].get<double>(), c["threshold"].get<double>());
+    EXPECT_GT(c["sigma_translation_m"].get<double>(), 0.0);
+  }
+  ASSERT_EQ(rig["joint_cov"].size(), 18u);
+  // camchain.yaml: the chained form of the same rig, with Kalibr's cam_overlaps.
+  const Camchain chain = ReadCamchainYaml(out + "/camchain.yaml");
+  ASSERT_EQ(chain.cameras.size(), 4u);
+  Rigid3 composed;
+  for (int k = 1; k < 4; ++k) {
+    composed = *chain.cameras[k].T_cn_cnm1 * composed;
+    const Rigid3 T = JsonTransform(rig["cameras"][k]["T_cam_ref"]);
+    EXPECT_LT((composed.translation - T.translation).norm(), 1e-9);
+  }
+  const std::string text = ReadFileToString(out + "/camchain.yaml");
+  EXPECT_NE(text.find("cam0:\n"), std::string::npos);
+  EXPECT_NE(text.find("  cam_overlaps: [2, 3]\n"), std::string::npos) << text;
+  // Stereo files for the pairs that share a board only.
+  EXPECT_TRUE(fs::exists(out + "/stereo_cam0_cam2.yaml"));
+  EXPECT_TRUE(fs::exists(out + "/stereo_cam1_cam3.yaml"));
+  EXPECT_FALSE(fs::exists(out + "/stereo_cam0_cam1.yaml"));
+  EXPECT_FALSE(fs::exists(out + "/stereo_cam2_cam3.yaml"));
+  const std::string html = ReadFileToString(out + "/report.html");
+  EXPECT_NE(html.find("id=\"rig\""), std::string::npos);
+  EXPECT_NE(html.find("Top view"), std::string::npos);
+  EXPECT_NE(html.find("Cycle checks"), std::string::npos);
+}
+
+TEST(MultiCamera, MixedPinholeAndFisheyeLineRig) {
+  const std::string set = Rendered("line_mixed");
+  const std::string out = testing::MakeTempDir("multicam_line");
+  const Outcome r = Calibrate(
+      {set, "--models", "pinhole-radtan", "pinhole-equi", "pinhole-radtan", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json results = ReadJson(out + "/results.json");
+  EXPECT_EQ(results["cameras"][1]["camera_model"], "pinhole-equi");
+  const Json& rig = results["rig"];
+  const std::vector<Rigid3> truth = TrueRig(set);
+  for (int k = 1; k < 3; ++k) {
+    const PoseCheck c = CheckCamera(rig["cameras"][k], truth[k]);
+    EXPECT_LT(c.trans_mm, 3 * c.sigma_trans_mm) << "cam" << k;
+    EXPECT_LT(c.rot_deg, 3 * c.sigma_rot_deg) << "cam" << k;
+  }
+  // cam0 and cam2 share no board: no pair, no cycle.
+  EXPECT_EQ(rig["graph"]["edges"].size(), 2u);
+  EXPECT_EQ(rig["cycles"].size(), 0u);
+}
+
+TEST(MultiCamera, RearCameraOnVisualOdometryAttachesThroughModelC) {
+  const std::string set = Rendered("rig_board_and_scene");
+  const std::string out = testing::MakeTempDir("multicam_vo");
+  const Outcome r =
+      Calibrate({set, "--intrinsics", set + "/groundtruth/camchain.yaml", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json rig = ReadJson(out + "/results.json")["rig"];
+  const std::vector<Rigid3> truth = TrueRig(set);
+  EXPECT_EQ(rig["cameras"][2]["via"], "cam1 -> cam2 (Model C)");
+  for (int k = 1; k < 3; ++k) {
+    const PoseCheck c = CheckCamera(rig["cameras"][k], truth[k]);
+    EXPECT_LT(c.trans_mm, std::max(0.1, 3 * c.sigma_trans_mm)) << "cam" << k;
+    EXPECT_LT(c.rot_deg, std::max(0.005, 3 * c.sigma_rot_deg)) << "cam" << k;
+  }
+  // The rear camera's sigma includes its pair's Model C (metres of VO scale): larger than
+  // the stereo pair's.
+  EXPECT_GT(CheckCamera(rig["cameras"][2], truth[2]).sigma_trans_mm,
+            CheckCamera(rig["cameras"][1], truth[1]).sigma_trans_mm);
+}
+
+TEST(MultiCamera, OneCameraIsAnIntrinsicsCalibration) {
+  for (const std::string& set : {std::string("fisheye_aprilgrid"), std::string("stereo_aprilgrid")}) {
+    SCOPED_TRACE(set);
+    // stereo_aprilgrid's cam0 alone, in a folder of its own.
+    std::string data = TestImages(set);
+    if (set == "stereo_aprilgrid") {
+      data = testing::MakeTempDir("multicam_one_camera_data");
+      fs::create_directory_symlink(TestImages(set) + "/cam0", data + "/cam0");
+      fs::copy_file(TestImages(set) + "/target.yaml", data + "/target.yaml");
+    }
+    const std::string out = testing::MakeTempDir("multicam_one_camera_" + set);
+    std::vector<std::string> args = {data, "--out", out};
+    if (set == "fisheye_aprilgrid") args.insert(args.end(), {"--models", "pinhole-equi"});
+    const Outcome r = Calibrate(args);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Json results = ReadJson(out + "/results.json");
+    ASSERT_EQ(results["cameras"].size(), 1u);
+    EXPECT_EQ(results["pairs"].size(), 0u);
+    EXPECT_TRUE(results["calibration_written"].get<bool>());
+    const Camchain chain = ReadCamchainYaml(out + "/camchain.yaml");
+    ASSERT_EQ(chain.cameras.size(), 1u);
+    const Camchain gt = ReadCamchainYaml(TestImages(set) + "/groundtruth/camchain.yaml");
+    const Json& cam = results["cameras"][0];
+    for (int i = 0; i < 4; ++i) {
+      const double sigma = cam["params_sigma"][i].get<double>();
+      EXPECT_NEAR(chain.cameras[0].intrinsics.intrinsics[i], gt.cameras[0].intrinsics.intrinsics[i],
+                  std::max(0.5, 4 * sigma))
+          << "parameter " << i;
+      EXPECT_GT(sigma, 0.0);
+    }
+    EXPECT_LT(cam["reprojection_rms_px"].get<double>(), 0.1);
+    const std::string html = ReadFileToString(out + "/report.html");
+    EXPECT_NE(html.find("intrinsics calibration, no extrinsics"), std::string::npos);
+  }
+}
+
+// Detections of the surround scene (render/observe.h) with a camera whose frames share no
+// instant with the others: it cannot be connected; the report says why and refuses.
+TEST(MultiCamera, CameraWithoutCommonFramesIsDiagnosedNotGuessed) {
+  const Scene scene = ReadSceneYaml(TestImages("surround_aprilgrid") + "/scene.yaml");
+  CalibrationInput input;
+  input.dataset = "surround (detections)";
+  input.targets = scene.targets;
+  input.cameras = ObserveScene(scene, MakeTrajectory(scene), 0.1, 5);
+  for (FrameObservations& f : input.cameras[3].frames) f.frame_id += "1";  // other instants
+  CalibrateOptions options;
+  options.intrinsics = scene.camchain;
+  const CalibrationReport report = Calibrate(input, options);
+  ASSERT_EQ(report.rig.cameras.size(), 4u);
+  EXPECT_TRUE(report.rig.cameras[1].connected);
+  EXPECT_TRUE(report.rig.cameras[2].connected);
+  EXPECT_FALSE(report.rig.cameras[3].connected);
+  const std::vector<std::string> refusals = report.Refusals();
+  ASSERT_EQ(refusals.size(), 1u);
+  EXPECT_NE(refusals[0].find("cam3 is not connected to the reference cam0"), std::string::npos)
+      << refusals[0];
+  EXPECT_NE(refusals[0].find("see the same board"), std::string::npos) << refusals[0];
+}
+
+// NEES of the joint covariance over independent draws of the surround scene's detections
+// (pixel noise 0.15 px; intrinsics calibrated): chi-square with 18 dof per draw when the
+// covariance is right.
+TEST(MultiCamera, JointCovarianceNeesIsInItsChiSquareBand) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "statistical (four full calibrations); the same code runs in the normal suite";
+#endif
+  const Scene scene = ReadSceneYaml(TestImages("surround_aprilgrid") + "/scene.yaml");
+  const Trajectory trajectory = MakeTrajectory(scene);
+  double nees = 0;
+  int dof = 0;
+  for (int s = 0; s < 4; ++s) {
+    CalibrationInput input;
+    input.dataset = "surround (detections)";
+    input.targets = scene.targets;
+    input.cameras = ObserveScene(scene, trajectory, 0.15, 1701 + 7919 * s);
+    CalibrateOptions options;
+    options.num_threads = 2;
+    const CalibrationReport report = Calibrate(input, options);
+    ASSERT_TRUE(report.rig.AllConnected());
+    ASSERT_EQ(report.rig.cov.rows(), 18);
+    Eigen::VectorXd e(18);
+    for (int k = 1; k < 4; ++k) {
+      e.segment<6>(6 * (k - 1)) = LogSE3(report.rig.cameras[k].T_cam_ref * scene.T_cam_rig[k].Inverse());
+    }
+    nees += e.dot(report.rig.cov.ldlt().solve(e));
+    dof += 18;
+    for (const RigCycleReport& c : report.rig.cycles) EXPECT_FALSE(c.flagged) << "seed " << s;
+  }
+  // 99% band of chi2(72) / 72: [0.64, 1.44].
+  EXPECT_GT(nees / dof, 0.64) << nees;
+  EXPECT_LT(nees / dof, 1.44) << nees;
+}
+
+}  // namespace
+}  // namespace rigcal
