@@ -393,18 +393,14 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   report.pairs.resize(num_pairs);
   Progress model_progress("calibrate", 3 * num_pairs, "models (A, B, C per camera pair)",
                           options.show_progress);
-  // With three or more cameras the pixel-level work is done once, jointly (rig_graph.h): the
-  // pairs are compared at pose level.
-  CalibrateOptions pair_options = options;
-  if (n >= 3) pair_options.pixel_level = false;
   ParallelFor(num_pairs, threads, [&](int i) {
     const auto [a, b] = pairs[i];
     const std::string untrusted = UntrustedIntrinsics(report, a, b);
     for (int k = 0; k < 3 && !untrusted.empty(); ++k) model_progress.Tick();
     report.pairs[i] =
         untrusted.empty()
-            ? internal::CalibratePair(input.targets, pair_cameras[a], pair_cameras[b],
-                                      pair_options, &model_progress)
+            ? internal::CalibratePair(input.targets, pair_cameras[a], pair_cameras[b], options,
+                                      &model_progress)
             : RefusedPair(a, b, untrusted);
   });
   std::vector<bool> adopted;

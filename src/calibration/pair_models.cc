@@ -103,6 +103,7 @@ void RefineAtPixelLevel(const TargetSet& targets, const PairCamera& a, const Pai
   ro.pose_options = options.pose_options;
   RigInitialGuess guess;
   guess.T_cam_cam0 = {Rigid3::Identity(), m->estimate.T_a_b.Inverse()};
+  guess.board_poses = {a.poses, b.poses};  // computed once per camera, with these intrinsics
   const RigBundleAdjustmentResult r = RunRigBundleAdjustment(
       {*a.camera, *b.camera}, {*a.observations, *b.observations}, targets, guess, ro);
   if (!r.IsUsable()) {

@@ -285,19 +285,10 @@ bool RunJoint(const CalibrationInput& input, const CalibrateOptions& options,
     obs.push_back(*cameras[m].observations);
     ro.refine_intrinsics.push_back(!cameras[m].intrinsics_given);
     guess.T_cam_cam0.push_back(T_init[m] * T_root_inv);
+    guess.board_poses.push_back(cameras[m].poses);
   }
   if (ro.refine_intrinsics.size() == 1) ro.refine_intrinsics.push_back(ro.refine_intrinsics[0]);
   ro.pose_options = options.pose_options;
-  // A rig's hundred thousand corners hold a few beyond the per-corner test's 1e-5 level by
-  // chance alone, and each would cost a rejection round (a full solve): beyond 10,000
-  // corners the level is 0.1 / corners, at most 0.1 false rejections per run.
-  int corners = 0;
-  for (const CameraObservations& o : obs) {
-    for (const FrameObservations& f : o.frames) {
-      for (const BoardObservation& b : f.result.boards) corners += b.NumCorners();
-    }
-  }
-  ro.outlier_probability = std::min(ro.outlier_probability, 0.1 / std::max(corners, 1));
   // Static boards fixed to each other when a pair's Model B says so (boards seen by different
   // cameras in the same frames then link them); else each board's pose per frame.
   std::vector<BoardTopology> topologies = {BoardTopology::kIndependent};

@@ -65,6 +65,19 @@ bool InitialCamera(CameraModelId model_id, int width, int height, const std::vec
   return camera->params[0] > 0.0 && camera->params[1] > 0.0;
 }
 
+// The views with at least half the corners of the fullest one: glimpses of a board at the
+// image edge (a few tags of a second board, say) can make the closed form's homographies
+// degenerate; it is retried on these when it fails on all views.
+std::vector<View> BestViews(const std::vector<View>& views) {
+  int most = 0;
+  for (const View& v : views) most = std::max(most, v.observation->NumCorners());
+  std::vector<View> best;
+  for (const View& v : views) {
+    if (2 * v.observation->NumCorners() >= most) best.push_back(v);
+  }
+  return best;
+}
+
 // Per-view RMS (plain pixels) under `camera`.
 void UpdateRms(const Camera& camera, std::vector<View>* views) {
   for (View& view : *views) {
@@ -252,7 +265,9 @@ IntrinsicsCalibrationResult CalibrateIntrinsics(CameraModelId model_id,
     return fail(std::to_string(views.size()) + " usable frames, fewer than min_frames");
   }
   Camera camera;
-  if (!InitialCamera(model_id, observations.width, observations.height, views, &camera)) {
+  if (!InitialCamera(model_id, observations.width, observations.height, views, &camera) &&
+      !InitialCamera(model_id, observations.width, observations.height, BestViews(views),
+                     &camera)) {
     return fail("closed-form initialisation (initCameraMatrix2D) failed");
   }
   result.initial_camera = camera;

@@ -18,7 +18,7 @@
 #include "rig_problem.h"
 #include "rigcal/geometry/se3_manifold.h"
 #include "rigcal/io/dataset.h"
-#include "rigcal/rig/cost_functions/rig_reprojection_error.h"
+#include "rigcal/rig/cost_functions/rig_reprojection_cost.h"
 
 namespace rigcal {
 namespace internal {
@@ -109,16 +109,16 @@ int AddRigResiduals(RigProblemData& data, double huber_loss_px, ceres::Manifold*
         const Eigen::Vector2d& u = corner.pixel;
         const Eigen::Vector3d& p = corner.point_in_board;
         if (!with_extrinsic && !with_board) {
-          problem->AddResidualBlock(RigReprojectionError<Model, 1>::Create(u, p, sigma), loss,
+          problem->AddResidualBlock(RigReprojectionCost<Model, 1>::Create(u, p, sigma), loss,
                                     intrinsics, pose);
         } else if (with_extrinsic && !with_board) {
-          problem->AddResidualBlock(RigReprojectionError<Model, 2>::Create(u, p, sigma), loss,
+          problem->AddResidualBlock(RigReprojectionCost<Model, 2>::Create(u, p, sigma), loss,
                                     intrinsics, extrinsic, pose);
         } else if (!with_extrinsic && with_board) {
-          problem->AddResidualBlock(RigReprojectionError<Model, 2>::Create(u, p, sigma), loss,
+          problem->AddResidualBlock(RigReprojectionCost<Model, 2>::Create(u, p, sigma), loss,
                                     intrinsics, pose, board);
         } else {
-          problem->AddResidualBlock(RigReprojectionError<Model, 3>::Create(u, p, sigma), loss,
+          problem->AddResidualBlock(RigReprojectionCost<Model, 3>::Create(u, p, sigma), loss,
                                     intrinsics, extrinsic, pose, board);
         }
       });
@@ -237,8 +237,11 @@ std::string SetUp(const std::vector<Camera>& cameras,
   for (size_t f = 0; f < data->frame_ids.size(); ++f) frame_index[data->frame_ids[f]] = f;
 
   for (int k = 0; k < n; ++k) {
-    const CameraBoardPoses poses = EstimateBoardPoses(cameras[k], observations[k],
-                                                      options.pose_options);
+    CameraBoardPoses computed;
+    if (initial.board_poses.empty()) {
+      computed = EstimateBoardPoses(cameras[k], observations[k], options.pose_options);
+    }
+    const CameraBoardPoses& poses = initial.board_poses.empty() ? computed : *initial.board_poses[k];
     std::vector<double> rms;
     for (const FrameObservations& f : observations[k].frames) {
       for (const BoardObservation& b : f.result.boards) {
@@ -479,7 +482,10 @@ int RejectOutliers(const RigBundleAdjustmentOptions& options, int total_corners,
     removed += v.NumUsedCorners();
   }
   // Corners.
-  const double threshold = -2.0 * std::log(options.outlier_probability);
+  // The level per corner, at most 0.1 / corners: a hundred thousand good corners hold a few
+  // beyond 1e-5 by chance, and each would cost a rejection round (a full solve).
+  const double threshold = -2.0 * std::log(std::min(options.outlier_probability,
+                                                    0.1 / std::max(total_corners, 1)));
   std::vector<std::tuple<double, int, int>> candidates;
   for (size_t i = 0; i < data->views.size(); ++i) {
     const RigView& v = data->views[i];
@@ -539,6 +545,9 @@ RigBundleAdjustmentResult RunRigBundleAdjustment(
   RIGCAL_CHECK_EQ(observations.size(), cameras.size());
   RIGCAL_CHECK_EQ(static_cast<int>(initial.T_cam_cam0.size()), n)
       << "RigInitialGuess::T_cam_cam0 needs one entry per camera";
+  RIGCAL_CHECK(initial.board_poses.empty() || static_cast<int>(initial.board_poses.size()) == n)
+      << "RigInitialGuess::board_poses needs none or one entry per camera";
+  for (const CameraBoardPoses* p : initial.board_poses) RIGCAL_CHECK(p != nullptr);
   RIGCAL_CHECK(!targets.empty());
   for (const Camera& camera : cameras) camera.Check();
 

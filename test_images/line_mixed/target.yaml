@@ -14,3 +14,10 @@ targets:
     tagSize: 0.08      # metres
     tagSpacing: 0.3   # ratio of tagSize
     tagIdOffset: 36
+  - id: 2
+    target_type: 'aprilgrid'
+    tagCols: 6
+    tagRows: 6
+    tagSize: 0.08      # metres
+    tagSpacing: 0.3   # ratio of tagSize
+    tagIdOffset: 72

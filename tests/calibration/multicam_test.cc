@@ -14,6 +14,7 @@
 #include "calibrate_test_util.h"
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/io/camchain_yaml.h"
+#include "rigcal/pose/intrinsics_calibration.h"
 #include "rigcal/render/observe.h"
 #include "rigcal/render/scene.h"
 #include "rigcal/util/atomic_file.h"
@@ -139,9 +140,27 @@ TEST(MultiCamera, MixedPinholeAndFisheyeLineRig) {
     EXPECT_LT(c.trans_mm, 3 * c.sigma_trans_mm) << "cam" << k;
     EXPECT_LT(c.rot_deg, 3 * c.sigma_rot_deg) << "cam" << k;
   }
-  // cam0 and cam2 share no board: no pair, no cycle.
-  EXPECT_EQ(rig["graph"]["edges"].size(), 2u);
-  EXPECT_EQ(rig["cycles"].size(), 0u);
+  // Every pair shares a board (cam0 and cam2 the one ahead, at the edges of their views):
+  // three edges, one cycle, consistent.
+  EXPECT_EQ(rig["graph"]["edges"].size(), 3u);
+  ASSERT_EQ(rig["cycles"].size(), 1u);
+  EXPECT_FALSE(rig["cycles"][0]["flagged"].get<bool>()) << rig["cycles"][0].dump();
+}
+
+// The line rig's outer cameras catch a few tags of the far boards at their image edges;
+// the closed-form intrinsics start (cv::initCameraMatrix2D over every view) failed on such
+// glimpses and left the camera uncalibrated. It now retries on the full views.
+TEST(MultiCamera, GlimpsesOfOtherBoardsDoNotBreakTheIntrinsicsStart) {
+  const Scene scene = ReadSceneYaml(TestImages("line_mixed") + "/scene.yaml");
+  const std::vector<CameraObservations> obs =
+      ObserveScene(scene, MakeTrajectory(scene), 0.1, 11);
+  for (int k : {0, 2}) {
+    const IntrinsicsCalibrationResult r =
+        CalibrateIntrinsics(CameraModelId::kPinholeRadtan, obs[k]);
+    ASSERT_TRUE(r.success) << "cam" << k << ": " << r.message;
+    EXPECT_NEAR(r.camera.fx(), scene.cameras[k].fx(), 0.5) << "cam" << k;
+    EXPECT_NEAR(r.camera.cx(), scene.cameras[k].cx(), 0.5) << "cam" << k;
+  }
 }
 
 TEST(MultiCamera, RearCameraOnVisualOdometryAttachesThroughModelC) {

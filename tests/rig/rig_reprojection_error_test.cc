@@ -1,6 +1,8 @@
-// RigReprojectionError: residuals against the chained transforms through Camera::Project, and
-// its autodiff Jacobians checked against central differences (in the transforms'
-// Se3LeftManifold tangent spaces), for 1, 2 and 3 transforms and both camera models.
+// RigReprojectionError (autodiff functor) and RigReprojectionCost (the transforms'
+// derivatives written out, what the rig adjustment uses): residuals against the chained
+// transforms through Camera::Project, and Jacobians checked against central differences (in
+// the transforms' Se3LeftManifold tangent spaces) and against each other, for 1, 2 and 3
+// transforms and both camera models.
 #include <memory>
 #include <vector>
 
@@ -9,6 +11,7 @@
 #include "rigcal/camera/camera.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/geometry/se3_manifold.h"
+#include "rigcal/rig/cost_functions/rig_reprojection_cost.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_error.h"
 #include "testing/test_util.h"
 
@@ -26,16 +29,17 @@ Camera TestCamera(int model) {
 
 template <int N>
 ceres::CostFunction* Create(const Camera& camera, const Eigen::Vector2d& pixel,
-                            const Eigen::Vector3d& point, double sigma) {
-  return VisitCameraModel(camera.model_id, [&](auto model) {
+                            const Eigen::Vector3d& point, double sigma, bool analytic = false) {
+  return VisitCameraModel(camera.model_id, [&](auto model) -> ceres::CostFunction* {
+    if (analytic) return RigReprojectionCost<decltype(model), N>::Create(pixel, point, sigma);
     return RigReprojectionError<decltype(model), N>::Create(pixel, point, sigma);
   });
 }
 
-class RigReprojectionErrorTest : public ::testing::TestWithParam<std::tuple<int, int>> {};
+class RigReprojectionErrorTest : public ::testing::TestWithParam<std::tuple<int, int, bool>> {};
 
 TEST_P(RigReprojectionErrorTest, ResidualAndGradientCheck) {
-  const auto [model, num_transforms] = GetParam();
+  const auto [model, num_transforms, analytic_cost] = GetParam();
   const Camera camera = TestCamera(model);
   Random rng(7 + 10 * model + num_transforms);
   Se3LeftManifold manifold;
@@ -53,9 +57,14 @@ TEST_P(RigReprojectionErrorTest, ResidualAndGradientCheck) {
     const Eigen::Vector2d pixel(rng.Uniform(100, 600), rng.Uniform(100, 400));
     const double sigma = 0.3;
     std::unique_ptr<ceres::CostFunction> cost(
-        num_transforms == 1   ? Create<1>(camera, pixel, point, sigma)
-        : num_transforms == 2 ? Create<2>(camera, pixel, point, sigma)
-                              : Create<3>(camera, pixel, point, sigma));
+        num_transforms == 1   ? Create<1>(camera, pixel, point, sigma, analytic_cost)
+        : num_transforms == 2 ? Create<2>(camera, pixel, point, sigma, analytic_cost)
+                              : Create<3>(camera, pixel, point, sigma, analytic_cost));
+    // The other implementation, for the identity check below.
+    std::unique_ptr<ceres::CostFunction> other(
+        num_transforms == 1   ? Create<1>(camera, pixel, point, sigma, !analytic_cost)
+        : num_transforms == 2 ? Create<2>(camera, pixel, point, sigma, !analytic_cost)
+                              : Create<3>(camera, pixel, point, sigma, !analytic_cost));
     std::vector<double> intrinsics = camera.params;
     std::vector<std::array<double, 7>> blocks;
     for (const Rigid3& T : chain) blocks.push_back(PackRigid3(T));
@@ -79,6 +88,18 @@ TEST_P(RigReprojectionErrorTest, ResidualAndGradientCheck) {
       jac_ptr.push_back(jac[b].data());
     }
     ASSERT_TRUE(cost->Evaluate(params.data(), residuals, jac_ptr.data()));
+    {
+      std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>> jac2 = jac;
+      std::vector<double*> ptr2;
+      for (auto& j : jac2) ptr2.push_back(j.data());
+      double r2[2];
+      ASSERT_TRUE(other->Evaluate(params.data(), r2, ptr2.data()));
+      EXPECT_NEAR(r2[0], residuals[0], 1e-12);
+      EXPECT_NEAR(r2[1], residuals[1], 1e-12);
+      for (size_t b = 0; b < jac.size(); ++b) {
+        EXPECT_LT((jac2[b] - jac[b]).norm(), 1e-12 * jac[b].norm()) << "block " << b;
+      }
+    }
     auto evaluate = [&](const std::vector<const double*>& p) {
       Eigen::Vector2d r;
       EXPECT_TRUE(cost->Evaluate(p.data(), r.data(), nullptr));
@@ -119,7 +140,8 @@ TEST_P(RigReprojectionErrorTest, ResidualAndGradientCheck) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ModelsAndChains, RigReprojectionErrorTest,
-                         ::testing::Combine(::testing::Values(0, 1), ::testing::Values(1, 2, 3)));
+                         ::testing::Combine(::testing::Values(0, 1), ::testing::Values(1, 2, 3),
+                                            ::testing::Bool()));
 
 TEST(RigReprojectionErrorTest, PointBehindCameraFails) {
   const Camera camera = TestCamera(0);

@@ -10,7 +10,7 @@
 // right). Then the time of 4 cameras x 200 frames (minimum of the repeats).
 //
 // Usage: build/bench_multicam [--seeds 5] [--frames 40] [--sigma 0.15] [--time-frames 200]
-//                             [--repeats 2] [--given]
+//                             [--repeats 2] [--given] [--set surround_aprilgrid|line_mixed]
 // --given: the true intrinsics are given (not calibrated), isolating the extrinsics.
 #include <chrono>
 #include <cmath>
@@ -165,6 +165,7 @@ void Timing(int frames, int repeats, double sigma) {
 
 int main(int argc, char** argv) {
   int seeds = 5, frames = 40, time_frames = 200, repeats = 2;
+  std::string only;
   double sigma = 0.15;
   for (int i = 1; i < argc; i += 2) {
     if (!std::strcmp(argv[i], "--given")) {
@@ -176,7 +177,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_multicam: %s needs a value\n", argv[i]);
       return 2;
     }
-    if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--set")) only = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--sigma")) sigma = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--time-frames")) time_frames = std::atoi(argv[i + 1]);
@@ -187,7 +189,7 @@ int main(int argc, char** argv) {
     }
   }
   for (const char* set : {"surround_aprilgrid", "line_mixed"}) {
-    if (seeds > 0) rigcal::Accuracy(set, seeds, frames, sigma);
+    if (seeds > 0 && (only.empty() || only == set)) rigcal::Accuracy(set, seeds, frames, sigma);
   }
   if (time_frames > 0) rigcal::Timing(time_frames, repeats, sigma);
   return 0;

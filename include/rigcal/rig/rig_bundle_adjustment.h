@@ -78,8 +78,9 @@ struct RigBundleAdjustmentOptions {
   double huber_loss_px = 1.0;
 
   // Outlier corners: after a solve, corners whose squared whitened residual exceeds the
-  // chi2(2) quantile with upper-tail probability outlier_probability (-2 ln p; 23.0 for 1e-5)
-  // are rejected, largest first, at most max_outlier_fraction of all corners, and the problem
+  // chi2(2) quantile with upper-tail probability p = min(outlier_probability, 0.1 / corners)
+  // (-2 ln p; 23.0 for 1e-5; the cap keeps the expected number of good corners rejected by
+  // chance below 0.1 on large problems) are rejected, largest first, at most max_outlier_fraction of all corners, and the problem
   // is solved again; up to max_rejection_rounds rounds.
   bool reject_outliers = true;
   double outlier_probability = 1e-5;  // (0, 1)
@@ -120,6 +121,9 @@ struct RigBundleAdjustmentOptions {
 // T_cam0_ref = T_camk_cam0^-1 T_camk_board T_ref_board^-1).
 struct RigInitialGuess {
   std::vector<Rigid3> T_cam_cam0;        // T_camk_cam0, e.g. from InitializeRigExtrinsics
+  // Optional: each camera's single-view board poses, as EstimateBoardPoses(cameras[k],
+  // observations[k], options.pose_options) returns them (not owned). Empty: computed here.
+  std::vector<const CameraBoardPoses*> board_poses;
   std::map<int, Rigid3> T_ref_board;     // board id -> T_ref_board (kRigid)
   std::map<std::pair<std::string, int>, Rigid3> T_cam0_board;  // (frame id, board id)
 };
