@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include "pair_models.h"
 #include "rig_graph.h"
@@ -274,7 +275,11 @@ CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOption
   }
   st.poses.camera_name = obs.camera_name;
   cam.reprojection_rms_px = st.poses.RmsPx();
-  cam.num_frames_used = st.poses.NumUsable();
+  std::set<std::string> frames_used;  // a frame with two boards in view counts once
+  for (const BoardPose& p : st.poses.poses) {
+    if (p.IsUsable()) frames_used.insert(p.frame_id);
+  }
+  cam.num_frames_used = static_cast<int>(frames_used.size());
   for (const BoardPose& p : st.poses.poses) cam.num_corners += p.IsUsable() ? p.num_corners : 0;
   FillPlotData(cam.camera, obs, st.poses, input.targets, &cam);
   st.report = std::move(cam);

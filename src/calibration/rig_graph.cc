@@ -407,177 +407,222 @@ void CheckCycles(const Graph& g, const std::vector<bool>& in_forest, RigReport* 
   }
 }
 
-void BuildGraphRig(const CalibrationInput& input, const CalibrateOptions& options,
-                   const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
-                   CalibrationReport* report, std::vector<bool>* intrinsics_adopted) {
-  RigReport& rig = report->rig;
-  Graph g;
-  g.n = static_cast<int>(cameras.size());
-  for (const RigEdgeReport& e : rig.edges) {
-    g.ends.emplace_back(e.camera_a, e.camera_b);
-    g.weights.push_back(e.model ? e.sigma_t_m : kInf);
-    g.model.push_back(report->pairs[e.pair].Recommended());
+// The graph stage of a rig of three or more cameras, step by step (BuildGraphRig below).
+class GraphRig {
+ public:
+  GraphRig(const CalibrationInput& input, const CalibrateOptions& options,
+           const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
+           CalibrationReport* report)
+      : input_(input), options_(options), cameras_(cameras), uses_vo_(uses_vo), report_(*report),
+        rig_(report->rig), joint_of_(cameras.size(), -1), T_(cameras.size()) {
+    g_.n = static_cast<int>(cameras.size());
+    for (const RigEdgeReport& e : rig_.edges) {
+      g_.ends.emplace_back(e.camera_a, e.camera_b);
+      g_.weights.push_back(e.model ? e.sigma_t_m : kInf);
+      g_.model.push_back(report_.pairs[e.pair].Recommended());
+    }
   }
-  const std::vector<bool> in_forest = SpanningForest(g.n, g.ends, g.weights);
-  for (size_t k = 0; k < rig.edges.size(); ++k) rig.edges[k].in_tree = in_forest[k];
-  std::vector<Rigid3> T_init;
-  std::vector<int> tree_root;
-  InitialTransforms(g, in_forest, &T_init, &tree_root);
 
-  // Cameras linked by board views (Model A or B usable): one joint adjustment per group.
-  UnionFind linked(g.n);
-  std::vector<bool> rigid_evidence(g.n, false);
-  for (const PairReport& p : report->pairs) {
-    if (uses_vo[p.camera_a] || uses_vo[p.camera_b] || !p.board_copies.empty()) continue;
-    const ModelReport* a = p.Model('A');
-    const ModelReport* b = p.Model('B');
-    const bool a_ok = a != nullptr && a->status == ModelStatus::kOk;
-    const bool b_ok = b != nullptr && b->status == ModelStatus::kOk;
-    if (!a_ok && !b_ok) continue;
-    linked.Join(p.camera_a, p.camera_b);
-    if (b_ok) rigid_evidence[p.camera_a] = rigid_evidence[p.camera_b] = true;
+  void Solve(std::vector<bool>* intrinsics_adopted) {
+    in_forest_ = SpanningForest(g_.n, g_.ends, g_.weights);
+    for (size_t k = 0; k < rig_.edges.size(); ++k) rig_.edges[k].in_tree = in_forest_[k];
+    InitialTransforms(g_, in_forest_, &T_init_, &tree_root_);
+    for (const std::vector<int>& group : LinkedGroups()) RunGroup(group);
+    MarkAttachments();
+    ComposeFromReference();
+    FillPoses();
+    for (int i = 0; i < g_.n; ++i) {
+      if (!rig_.cameras[i].connected) rig_.diagnosis.push_back(Disconnected(report_, i));
+    }
+    CheckCycles(g_, in_forest_, &rig_);
+    AdoptJointIntrinsics(intrinsics_adopted);
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "camera graph over %d cameras: ", g_.n);
+    rig_.method = std::string(buf) +
+                  (rig_.joint_run ? "joint pixel-level adjustment of the cameras linked by board "
+                                    "views, the others attached through their best pair"
+                                  : "cameras joined through their best pairs (spanning tree)");
   }
-  std::map<int, std::vector<int>> groups;
-  for (int i = 0; i < g.n; ++i) groups[linked.Find(i)].push_back(i);
-  std::vector<double> camera_rms(g.n);
-  for (int i = 0; i < g.n; ++i) camera_rms[i] = report->cameras[i].reprojection_rms_px;
-  std::vector<Joint> joints;
-  std::vector<int> joint_of(g.n, -1);
-  std::vector<Eigen::MatrixXd> source_cov;
-  for (const auto& [root, members] : groups) {
-    if (members.size() < 2) continue;
+
+ private:
+  // Cameras linked by board views (a pair with Model A or B usable), two or more per group;
+  // rigid_evidence_ marks the cameras of pairs whose Model B (static boards) is usable.
+  std::vector<std::vector<int>> LinkedGroups() {
+    UnionFind linked(g_.n);
+    rigid_evidence_.assign(g_.n, false);
+    for (const PairReport& p : report_.pairs) {
+      if (uses_vo_[p.camera_a] || uses_vo_[p.camera_b] || !p.board_copies.empty()) continue;
+      const ModelReport* a = p.Model('A');
+      const ModelReport* b = p.Model('B');
+      const bool a_ok = a != nullptr && a->status == ModelStatus::kOk;
+      const bool b_ok = b != nullptr && b->status == ModelStatus::kOk;
+      if (!a_ok && !b_ok) continue;
+      linked.Join(p.camera_a, p.camera_b);
+      if (b_ok) rigid_evidence_[p.camera_a] = rigid_evidence_[p.camera_b] = true;
+    }
+    std::map<int, std::vector<int>> groups;
+    for (int i = 0; i < g_.n; ++i) groups[linked.Find(i)].push_back(i);
+    std::vector<std::vector<int>> out;
+    for (auto& [root, members] : groups) {
+      if (members.size() >= 2) out.push_back(std::move(members));
+    }
+    return out;
+  }
+
+  // One joint adjustment; its extrinsics become an error source, or a note says why not.
+  void RunGroup(const std::vector<int>& members) {
+    std::vector<double> camera_rms(g_.n);
+    for (int i = 0; i < g_.n; ++i) camera_rms[i] = report_.cameras[i].reprojection_rms_px;
     bool same_tree = true, rigid = false;
     for (int m : members) {
-      same_tree &= tree_root[m] == tree_root[members[0]];
-      rigid |= rigid_evidence[m];
+      same_tree &= tree_root_[m] == tree_root_[members[0]];
+      rigid |= rigid_evidence_[m];
     }
     Joint joint;
     joint.members = members;
     std::string why = "its cameras are not connected by estimated pairs";
-    const bool ran = same_tree &&
-        RunJoint(input, options, cameras, T_init, camera_rms, rigid, &joint, &why);
-    if (ran) {
-      rig.joint_run = true;
-      rig.joint_summary += (rig.joint_summary.empty() ? "" : "; ") + JointSummary(*report, joint);
-      for (const RigRejectedView& v : joint.result.rejected_views) {
-        rig.joint_rejected_views.push_back(CamName(*report, members[v.camera]) + " " +
-                                           v.frame_id + ": board " +
-                                           std::to_string(v.board_id) + ", " + v.reason);
-      }
-      joint.source = static_cast<int>(source_cov.size());
-      source_cov.push_back(joint.result.extrinsics_cov);
-      for (int m : members) joint_of[m] = static_cast<int>(joints.size());
-      joints.push_back(std::move(joint));
-    } else {
+    if (!same_tree ||
+        !RunJoint(input_, options_, cameras_, T_init_, camera_rms, rigid, &joint, &why)) {
       std::string names;
-      for (int m : members) names += (names.empty() ? "" : ", ") + CamName(*report, m);
-      rig.notes.push_back("joint adjustment of " + names + " not used (" + why +
-                          "): these cameras are joined through their pairs' estimates");
+      for (int m : members) names += (names.empty() ? "" : ", ") + CamName(report_, m);
+      rig_.notes.push_back("joint adjustment of " + names + " not used (" + why +
+                           "): these cameras are joined through their pairs' estimates");
+      return;
+    }
+    rig_.joint_run = true;
+    rig_.joint_summary += (rig_.joint_summary.empty() ? "" : "; ") + JointSummary(report_, joint);
+    for (const RigRejectedView& v : joint.result.rejected_views) {
+      rig_.joint_rejected_views.push_back(CamName(report_, members[v.camera]) + " " + v.frame_id +
+                                          ": board " + std::to_string(v.board_id) + ", " +
+                                          v.reason);
+    }
+    joint.source = static_cast<int>(source_cov_.size());
+    source_cov_.push_back(joint.result.extrinsics_cov);
+    for (int m : members) joint_of_[m] = static_cast<int>(joints_.size());
+    joints_.push_back(std::move(joint));
+  }
+
+  // The most informative edges joining the parts (joint groups, single cameras).
+  void MarkAttachments() {
+    UnionFind parts(g_.n);
+    for (int i = 0; i < g_.n; ++i) {
+      if (joint_of_[i] >= 0) parts.Join(i, joints_[joint_of_[i]].members[0]);
+    }
+    for (int k : ByWeight(g_.weights)) {
+      if (std::isfinite(g_.weights[k]) && parts.Join(g_.ends[k].first, g_.ends[k].second)) {
+        rig_.edges[k].attaches = true;
+      }
     }
   }
 
-  // Attachments: the most informative edges joining the parts (joint groups, single cameras).
-  UnionFind parts(g.n);
-  for (int i = 0; i < g.n; ++i) {
-    if (joint_of[i] >= 0) parts.Join(i, joints[joint_of[i]].members[0]);
-  }
-  for (int k : ByWeight(g.weights)) {
-    if (std::isfinite(g.weights[k]) && parts.Join(g.ends[k].first, g.ends[k].second)) {
-      rig.edges[k].attaches = true;
-    }
-  }
-
-  // T_cam_ref of every camera reachable from the reference, with its error sources.
-  std::vector<std::optional<SourcedTransform>> T(g.n);
-  auto member_transform = [&](int cam) {  // T_cam_root of its joint group
+  // T_cam_root of `cam`'s joint group, its error the group's source.
+  SourcedTransform MemberTransform(int cam) const {
     SourcedTransform s;
-    const Joint& j = joints[joint_of[cam]];
+    const Joint& j = joints_[joint_of_[cam]];
     const int i = static_cast<int>(std::find(j.members.begin(), j.members.end(), cam) -
                                    j.members.begin());
     if (i == 0) return s;
     s.T = j.result.cameras[i].T_cam_cam0;
-    Eigen::MatrixXd sel = Eigen::MatrixXd::Zero(6, 6 * (j.members.size() - 1));
-    sel.block(0, 6 * (i - 1), 6, 6).setIdentity();
-    s.J.emplace(j.source, sel);
+    Eigen::MatrixXd select = Eigen::MatrixXd::Zero(6, 6 * (j.members.size() - 1));
+    select.block(0, 6 * (i - 1), 6, 6).setIdentity();
+    s.J.emplace(j.source, select);
     return s;
-  };
-  auto settle = [&](int cam) {  // T[cam] known: its joint group follows
-    if (joint_of[cam] < 0) return;
-    const Joint& j = joints[joint_of[cam]];
-    const SourcedTransform T_root_ref = Compose(Inverse(member_transform(cam)), *T[cam]);
-    for (int m : j.members) {
+  }
+
+  // T_[cam] is known: the rest of its joint group follows.
+  void Settle(int cam) {
+    if (joint_of_[cam] < 0) return;
+    const SourcedTransform T_root_ref = Compose(Inverse(MemberTransform(cam)), *T_[cam]);
+    for (int m : joints_[joint_of_[cam]].members) {
       if (m == cam) continue;
-      T[m] = Compose(member_transform(m), T_root_ref);
-      rig.cameras[m].via = "joint adjustment";
+      T_[m] = Compose(MemberTransform(m), T_root_ref);
+      rig_.cameras[m].via = "joint adjustment";
     }
-    rig.cameras[cam].via = cam == rig.reference_camera ? "reference" : "joint adjustment";
-  };
-  T[rig.reference_camera] = SourcedTransform();
-  rig.cameras[rig.reference_camera].via = "reference";
-  settle(rig.reference_camera);
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (size_t k = 0; k < rig.edges.size(); ++k) {
-      if (!rig.edges[k].attaches) continue;
-      const auto [a, b] = g.ends[k];
-      if (T[a].has_value() == T[b].has_value()) continue;
-      const int known = T[a] ? a : b, unknown = T[a] ? b : a;
-      const int source = static_cast<int>(source_cov.size());
-      source_cov.push_back(g.model[k]->estimate.cov);
-      T[unknown] = Compose(EdgeSourced(g, static_cast<int>(k), unknown, known, source), *T[known]);
-      settle(unknown);
-      rig.cameras[unknown].via = CamName(*report, known) + " -> " + CamName(*report, unknown) +
-                                 " (Model " + std::string(1, rig.edges[k].model) + ")" +
-                                 (joint_of[unknown] >= 0 ? ", then the joint adjustment" : "");
-      progress = true;
+    rig_.cameras[cam].via = cam == rig_.reference_camera ? "reference" : "joint adjustment";
+  }
+
+  // T_cam_ref with its error sources for every camera reachable from the reference through
+  // joint groups and attaching edges.
+  void ComposeFromReference() {
+    T_[rig_.reference_camera] = SourcedTransform();
+    rig_.cameras[rig_.reference_camera].via = "reference";
+    Settle(rig_.reference_camera);
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (size_t k = 0; k < rig_.edges.size(); ++k) {
+        if (!rig_.edges[k].attaches) continue;
+        const auto [a, b] = g_.ends[k];
+        if (T_[a].has_value() == T_[b].has_value()) continue;
+        const int known = T_[a] ? a : b, unknown = T_[a] ? b : a;
+        const int source = static_cast<int>(source_cov_.size());
+        source_cov_.push_back(g_.model[k]->estimate.cov);
+        T_[unknown] =
+            Compose(EdgeSourced(g_, static_cast<int>(k), unknown, known, source), *T_[known]);
+        Settle(unknown);
+        rig_.cameras[unknown].via = CamName(report_, known) + " -> " + CamName(report_, unknown) +
+                                    " (Model " + std::string(1, rig_.edges[k].model) + ")" +
+                                    (joint_of_[unknown] >= 0 ? ", then the joint adjustment" : "");
+        progress = true;
+      }
     }
   }
-  for (int i = 0; i < g.n; ++i) {
-    RigCameraPose& c = rig.cameras[i];
-    c.connected = T[i].has_value();
-    if (!c.connected) continue;
-    c.T_cam_ref = T[i]->T;
-    c.cov = CrossCovariance(*T[i], *T[i], source_cov);
-  }
-  if (rig.AllConnected()) {
-    rig.cov = Eigen::MatrixXd::Zero(6 * (g.n - 1), 6 * (g.n - 1));
+
+  // Per camera T_cam_ref and its covariance; the joint covariance when all are connected.
+  void FillPoses() {
+    for (int i = 0; i < g_.n; ++i) {
+      RigCameraPose& c = rig_.cameras[i];
+      c.connected = T_[i].has_value();
+      if (!c.connected) continue;
+      c.T_cam_ref = T_[i]->T;
+      c.cov = CrossCovariance(*T_[i], *T_[i], source_cov_);
+    }
+    if (!rig_.AllConnected()) return;
     std::vector<int> others;
-    for (int i = 0; i < g.n; ++i) {
-      if (i != rig.reference_camera) others.push_back(i);
+    for (int i = 0; i < g_.n; ++i) {
+      if (i != rig_.reference_camera) others.push_back(i);
     }
+    rig_.cov = Eigen::MatrixXd::Zero(6 * others.size(), 6 * others.size());
     for (size_t x = 0; x < others.size(); ++x) {
       for (size_t y = 0; y < others.size(); ++y) {
-        rig.cov.block(6 * x, 6 * y, 6, 6) = CrossCovariance(*T[others[x]], *T[others[y]], source_cov);
+        rig_.cov.block(6 * x, 6 * y, 6, 6) =
+            CrossCovariance(*T_[others[x]], *T_[others[y]], source_cov_);
       }
     }
   }
-  for (int i = 0; i < g.n; ++i) {
-    if (!rig.cameras[i].connected) rig.diagnosis.push_back(Disconnected(*report, i));
-  }
-  CheckCycles(g, in_forest, &rig);
 
   // The joint adjustment's intrinsics are the ones consistent with the rig written.
-  for (const Joint& j : joints) {
-    for (size_t i = 0; i < j.members.size(); ++i) {
-      const RigCameraResult& r = j.result.cameras[i];
-      if (!r.intrinsics_refined) continue;
-      CameraReport& cam = report->cameras[j.members[i]];
-      cam.camera = r.camera;
-      cam.reprojection_rms_px = r.rms_px;
-      cam.params_sigma.clear();
-      for (int p = 0; p < r.intrinsics_cov.rows(); ++p) {
-        cam.params_sigma.push_back(std::sqrt(r.intrinsics_cov(p, p)));
+  void AdoptJointIntrinsics(std::vector<bool>* adopted) {
+    for (const Joint& j : joints_) {
+      for (size_t i = 0; i < j.members.size(); ++i) {
+        const RigCameraResult& r = j.result.cameras[i];
+        if (!r.intrinsics_refined) continue;
+        CameraReport& cam = report_.cameras[j.members[i]];
+        cam.camera = r.camera;
+        cam.reprojection_rms_px = r.rms_px;
+        cam.params_sigma.clear();
+        for (int p = 0; p < r.intrinsics_cov.rows(); ++p) {
+          cam.params_sigma.push_back(std::sqrt(r.intrinsics_cov(p, p)));
+        }
+        (*adopted)[j.members[i]] = true;
       }
-      (*intrinsics_adopted)[j.members[i]] = true;
     }
   }
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "camera graph over %d cameras: ", g.n);
-  rig.method = std::string(buf) +
-               (rig.joint_run ? "joint pixel-level adjustment of the cameras linked by board "
-                                "views, the others attached through their best pair"
-                              : "cameras joined through their best pairs (spanning tree)");
-}
+
+  const CalibrationInput& input_;
+  const CalibrateOptions& options_;
+  const std::vector<PairCamera>& cameras_;
+  const std::vector<bool>& uses_vo_;
+  CalibrationReport& report_;
+  RigReport& rig_;
+  Graph g_;
+  std::vector<bool> in_forest_, rigid_evidence_;
+  std::vector<Rigid3> T_init_;
+  std::vector<int> tree_root_;
+  std::vector<Joint> joints_;
+  std::vector<int> joint_of_;                  // camera -> index into joints_, or -1
+  std::vector<Eigen::MatrixXd> source_cov_;    // error sources: joint groups, attaching edges
+  std::vector<std::optional<SourcedTransform>> T_;  // T_cam_ref, once reached
+};
 
 }  // namespace
 
@@ -615,7 +660,7 @@ void BuildRig(const CalibrationInput& input, const CalibrateOptions& options,
     rig.cov = c.cov;
     return;
   }
-  BuildGraphRig(input, options, cameras, uses_vo, report, intrinsics_adopted);
+  GraphRig(input, options, cameras, uses_vo, report).Solve(intrinsics_adopted);
 }
 
 }  // namespace rigcal::internal

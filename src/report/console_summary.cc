@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "format_util.h"
-#include "rigcal/geometry/covariance_propagation.h"
 
 namespace rigcal {
 
@@ -52,14 +51,12 @@ std::string RigSection(const CalibrationReport& report, bool color) {
       out += Format("  %-8s ", name(i).c_str()) + Paint("not connected", color, true) + "\n";
       continue;
     }
-    const Rigid3 T_ref_cam = c.T_cam_ref.Inverse();
-    const Matrix6d cov = InverseCovariance(c.T_cam_ref, c.cov);
-    const Eigen::Vector3d p = 1e3 * T_ref_cam.translation;
-    const double s_pos = 1e3 * std::sqrt(TranslationCovariance(T_ref_cam, cov).trace());
-    const double s_rot = std::sqrt(c.cov.topLeftCorner<3, 3>().trace()) * 180.0 / M_PI;
-    out += Format("  %-8s [%8.2f %8.2f %8.2f] %8.3f %8s %9s  %s\n", name(i).c_str(), p.x(),
-                  p.y(), p.z(), RotationAngle(c.T_cam_ref) * 180.0 / M_PI,
-                  Num(s_pos, "%.4f").c_str(), Num(s_rot, "%.5f").c_str(), c.via.c_str());
+    const internal::RigCameraFigures f = internal::FiguresOf(c);
+    out += Format("  %-8s [%8.2f %8.2f %8.2f] %8.3f %8s %9s  %s\n", name(i).c_str(),
+                  f.position_mm.x(), f.position_mm.y(), f.position_mm.z(),
+                  RotationAngle(c.T_cam_ref) * internal::kRadToDeg,
+                  Num(f.sigma_position_mm, "%.4f").c_str(), Num(f.sigma_rot_deg, "%.5f").c_str(),
+                  c.via.c_str());
   }
   out += "  edges (recommended model, s_t mm; * spanning tree, + joins the parts):";
   for (const RigEdgeReport& e : rig.edges) {

@@ -33,4 +33,14 @@ ModelFigures FiguresOf(const ModelReport& m) {
   return f;
 }
 
+RigCameraFigures FiguresOf(const RigCameraPose& c) {
+  RigCameraFigures f;
+  const Rigid3 T_ref_cam = c.T_cam_ref.Inverse();
+  f.position_mm = 1e3 * T_ref_cam.translation;
+  f.sigma_position_mm =
+      1e3 * std::sqrt(TranslationCovariance(T_ref_cam, InverseCovariance(c.T_cam_ref, c.cov)).trace());
+  f.sigma_rot_deg = kRadToDeg * std::sqrt(c.cov.topLeftCorner<3, 3>().trace());
+  return f;
+}
+
 }  // namespace rigcal::internal

@@ -39,4 +39,14 @@ struct ModelFigures {
 };
 ModelFigures FiguresOf(const ModelReport& m);
 
+// A rig camera's figures in user units: its position in the reference camera's frame (the
+// translation of T_ref_cam, mm) with sqrt(trace) of that position's covariance (mm), and
+// sqrt(trace) of its rotation covariance (deg).
+struct RigCameraFigures {
+  Eigen::Vector3d position_mm = Eigen::Vector3d::Zero();
+  double sigma_position_mm = 0.0;
+  double sigma_rot_deg = 0.0;
+};
+RigCameraFigures FiguresOf(const RigCameraPose& c);
+
 }  // namespace rigcal::internal

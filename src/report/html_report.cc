@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "format_util.h"
-#include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/report/plots.h"
 
 namespace rigcal {
@@ -198,9 +197,7 @@ std::string RigViewSvg(const CalibrationReport& report, int u, int v, const std:
     const double x = half + scale * (pos[k][u] - centre.x());
     const double y = half + scale * (pos[k][v] - centre.y());
     const double dx = arrow * dir[k][u], dy = arrow * dir[k][v];
-    const RigCameraPose& c = rig.cameras[shown[k]];
-    const double s_pos = 1e3 * std::sqrt(
-        TranslationCovariance(c.T_cam_ref.Inverse(), InverseCovariance(c.T_cam_ref, c.cov)).trace());
+    const double s_pos = internal::FiguresOf(rig.cameras[shown[k]]).sigma_position_mm;
     const char* colour = shown[k] == rig.reference_camera ? "#b00000" : "#1f4e9a";
     h += Format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
                 "stroke-width=\"2\"/><circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/>",
@@ -235,14 +232,11 @@ std::string RigSection(const CalibrationReport& report) {
       h += "<tr><td>" + name(i) + "</td><td class=\"bad\" colspan=\"4\">not connected</td></tr>\n";
       continue;
     }
-    const Rigid3 T_ref_cam = c.T_cam_ref.Inverse();
-    const Eigen::Vector3d p = 1e3 * T_ref_cam.translation;
-    const double s_pos = 1e3 * std::sqrt(
-        TranslationCovariance(T_ref_cam, InverseCovariance(c.T_cam_ref, c.cov)).trace());
-    const double s_rot = std::sqrt(c.cov.topLeftCorner<3, 3>().trace()) * internal::kRadToDeg;
-    h += "<tr><td>" + name(i) + Format("</td><td>[%.2f %.2f %.2f]</td><td>%s</td><td>%s</td><td>",
-                                       p.x(), p.y(), p.z(), Num(s_pos, "%.4f").c_str(),
-                                       Num(s_rot, "%.5f").c_str()) +
+    const internal::RigCameraFigures f = internal::FiguresOf(c);
+    h += "<tr><td>" + name(i) +
+         Format("</td><td>[%.2f %.2f %.2f]</td><td>%s</td><td>%s</td><td>", f.position_mm.x(),
+                f.position_mm.y(), f.position_mm.z(), Num(f.sigma_position_mm, "%.4f").c_str(),
+                Num(f.sigma_rot_deg, "%.5f").c_str()) +
          Escape(c.via) + "</td></tr>\n";
   }
   h += "</table>\n<h3>Co-visibility (frames in which both cameras see a common board)</h3>\n<table><tr><th></th>";
