@@ -163,7 +163,8 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
 
 // Camera positions and viewing directions of the rig in one plane of the reference camera's
 // frame (axes u, v: 0 = x, 1 = y, 2 = z), as inline SVG.
-std::string RigViewSvg(const CalibrationReport& report, int u, int v, const std::string& title) {
+std::string RigViewSvg(const CalibrationReport& report, int u, int v, bool v_up,
+                       const std::string& title) {
   const RigReport& rig = report.rig;
   std::vector<int> shown;
   std::vector<Eigen::Vector3d> pos, dir;
@@ -180,29 +181,49 @@ std::string RigViewSvg(const CalibrationReport& report, int u, int v, const std:
   for (const Eigen::Vector3d& p : pos) {
     extent = std::max(extent, (Eigen::Vector2d(p[u], p[v]) - centre).cwiseAbs().maxCoeff());
   }
-  const double size = 360, half = size / 2, scale = 0.5 * half / extent, arrow = 0.45 * half;
+  const double size = 360, half = size / 2, scale = 0.45 * half / extent, arrow = 0.4 * half;
+  const double flip = v_up ? -1.0 : 1.0;
   const char* names = "xyz";
   std::string h = Format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
                          "style=\"border:1px solid #ddd;margin:4px;font:12px sans-serif\">",
                          size, size + 20);
   h += "<text x=\"6\" y=\"16\" font-weight=\"bold\">" + Escape(title) + "</text>";
-  h += Format("<text x=\"6\" y=\"%.0f\">%c right, %c down; %.0f mm per grid square</text>",
-              size + 14, names[u], names[v], 1e3 * extent / 2);
+  h += Format("<text x=\"6\" y=\"%.0f\">%c right, %c %s; %.0f mm per grid square</text>",
+              size + 14, names[u], names[v], v_up ? "up" : "down", 1e3 * extent / 2);
   for (int g = -2; g <= 2; ++g) {  // grid: extent / 2 per square
     const double o = half + g * scale * extent / 2;
     h += Format("<line x1=\"%.1f\" y1=\"24\" x2=\"%.1f\" y2=\"%.0f\" stroke=\"#eee\"/>", o, o, size);
     h += Format("<line x1=\"0\" y1=\"%.1f\" x2=\"%.0f\" y2=\"%.1f\" stroke=\"#eee\"/>", o, size, o);
   }
+  std::vector<Eigen::Vector4d> placed;
   for (size_t k = 0; k < shown.size(); ++k) {
     const double x = half + scale * (pos[k][u] - centre.x());
-    const double y = half + scale * (pos[k][v] - centre.y());
-    const double dx = arrow * dir[k][u], dy = arrow * dir[k][v];
+    const double y = half + flip * scale * (pos[k][v] - centre.y());
+    const double dx = arrow * dir[k][u], dy = flip * arrow * dir[k][v];
     const double s_pos = internal::FiguresOf(rig.cameras[shown[k]]).sigma_position_mm;
     const char* colour = shown[k] == rig.reference_camera ? "#b00000" : "#1f4e9a";
     h += Format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
                 "stroke-width=\"2\"/><circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/>",
                 x, y, x + dx, y + dy, colour, x, y, colour);
-    h += Format("<text x=\"%.1f\" y=\"%.1f\">", x + 7, y - 6) +
+    // The label centred above its camera, moved up a line at a time until it clears the
+    // labels placed before (cameras that coincide in this view stay readable).
+    const std::string label =
+        report.cameras[shown[k]].name +
+        (shown[k] == rig.reference_camera ? std::string(" (ref)") : Format(" s %.3f mm", s_pos));
+    const double width = 6.5 * label.size();
+    const double lx = std::clamp(x, width / 2 + 2, size - width / 2 - 2);
+    double ly = y - 8;
+    for (bool clash = true; clash;) {
+      clash = false;
+      for (const Eigen::Vector4d& b : placed) {  // x0, x1, y0, y1
+        if (lx + width / 2 > b[0] && lx - width / 2 < b[1] && ly > b[2] && ly - 12 < b[3]) {
+          clash = true;
+          ly = b[2] - 1;
+        }
+      }
+    }
+    placed.emplace_back(lx - width / 2, lx + width / 2, ly - 12, ly);
+    h += Format("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", lx, ly) +
          Escape(report.cameras[shown[k]].name) +
          (shown[k] == rig.reference_camera ? std::string(" (ref)")
                                            : Format(" &#963; %.3f mm", s_pos)) +
@@ -222,8 +243,8 @@ std::string RigSection(const CalibrationReport& report) {
   }
   for (const std::string& d : rig.diagnosis) h += "<p class=\"note\">" + Escape(d) + "</p>\n";
   for (const std::string& note : rig.notes) h += "<p class=\"note\">" + Escape(note) + "</p>\n";
-  h += "<div>" + RigViewSvg(report, 0, 2, "Top view (reference x-z plane)") +
-       RigViewSvg(report, 2, 1, "Side view (reference z-y plane)") + "</div>\n";
+  h += "<div>" + RigViewSvg(report, 0, 2, true, "Top view (reference x-z plane)") +
+       RigViewSvg(report, 2, 1, false, "Side view (reference z-y plane)") + "</div>\n";
   h += "<table><tr><th>camera</th><th>position in ref [x y z] mm</th><th>&#963; position "
        "mm</th><th>&#963; rotation deg</th><th>via</th></tr>\n";
   for (int i = 0; i < n; ++i) {
