@@ -5,6 +5,7 @@
 // pair with boards and a rear camera on visual odometry), made in full at test time.
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "calibrate_test_util.h"
+#include "rigcal/cli/command.h"
+#include "rigcal/cli/detect_command.h"
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/pose/intrinsics_calibration.h"
@@ -240,6 +243,44 @@ TEST(MultiCamera, CameraWithoutCommonFramesIsDiagnosedNotGuessed) {
   EXPECT_NE(refusals[0].find("cam3 is not connected to the reference cam0"), std::string::npos)
       << refusals[0];
   EXPECT_NE(refusals[0].find("see the same board"), std::string::npos) << refusals[0];
+}
+
+// The same through `rigcal calibrate --observations`: exit 3, the refusal on stderr, no
+// camchain.yaml.
+TEST(MultiCamera, UnconnectedCameraExitsThreeWithItsDiagnosis) {
+  const std::string set = Rendered("surround_aprilgrid");
+  const std::string obs = testing::MakeTempDir("multicam_unconnected_obs");
+  {
+    std::vector<std::string> args = {"detect", set, "--out", obs};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    ::testing::internal::CaptureStdout();
+    ::testing::internal::CaptureStderr();
+    const int status = cli::RunGuarded("detect", cli::RunDetect, static_cast<int>(argv.size()),
+                                       argv.data());
+    ::testing::internal::GetCapturedStderr();
+    ::testing::internal::GetCapturedStdout();
+    ASSERT_EQ(status, 0);
+  }
+  // cam3's frames at other instants than everyone else's.
+  std::string text = ReadFileToString(obs + "/cam3.csv"), shifted;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    shifted += (line.empty() || line[0] == '#' || line.rfind("frame", 0) == 0)
+                   ? line + "\n"
+                   : line.substr(0, line.find(',')) + "1" + line.substr(line.find(',')) + "\n";
+  }
+  WriteFileAtomically(obs + "/cam3.csv", shifted);
+  const std::string out = testing::MakeTempDir("multicam_unconnected");
+  const Outcome r = Calibrate({"--observations", obs, "--target", set + "/target.yaml",
+                               "--intrinsics", set + "/groundtruth/camchain.yaml", "--out", out});
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("cam3 is not connected to the reference cam0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/camchain.yaml"));
+  const Json results = ReadJson(out + "/results.json");
+  EXPECT_FALSE(results["calibration_written"].get<bool>());
+  EXPECT_FALSE(results["rig"]["cameras"][3]["connected"].get<bool>());
+  EXPECT_TRUE(results["rig"]["cameras"][2]["connected"].get<bool>());
 }
 
 // NEES of the joint covariance over independent draws of the surround scene's detections
