@@ -204,8 +204,9 @@ Rigid3 EdgeTransform(const Graph& g, int k, int to, int from) {
   return to == g.ends[k].first && from == g.ends[k].second ? T_a_b : T_a_b.Inverse();
 }
 
-// The same with the edge's error as source `source` (covariance: the estimate's, on T_a_b).
-SourcedTransform EdgeSourced(const Graph& g, int k, int to, int /*from*/, int source) {
+// The same (`to` is one end, the other is mapped into it) with the edge's error as source
+// `source` (covariance: the estimate's, on T_a_b).
+SourcedTransform EdgeSourced(const Graph& g, int k, int to, int source) {
   SourcedTransform e;
   e.T = g.model[k]->estimate.T_a_b;
   e.J.emplace(source, Eigen::MatrixXd::Identity(6, 6));
@@ -287,7 +288,6 @@ bool RunJoint(const CalibrationInput& input, const CalibrateOptions& options,
     guess.T_cam_cam0.push_back(T_init[m] * T_root_inv);
     guess.board_poses.push_back(cameras[m].poses);
   }
-  if (ro.refine_intrinsics.size() == 1) ro.refine_intrinsics.push_back(ro.refine_intrinsics[0]);
   ro.pose_options = options.pose_options;
   // Static boards fixed to each other when a pair's Model B says so (boards seen by different
   // cameras in the same frames then link them); else each board's pose per frame.
@@ -388,7 +388,7 @@ void CheckCycles(const Graph& g, const std::vector<bool>& in_forest, RigReport* 
     for (size_t i = 0; i < nodes.size(); ++i) {
       const int u = nodes[i], v = nodes[(i + 1) % nodes.size()];
       const int k = i + 1 == nodes.size() ? closing[c] : edge_of.at({std::min(u, v), std::max(u, v)});
-      T = Compose(T, EdgeSourced(g, k, u, v, static_cast<int>(cov.size())));
+      T = Compose(T, EdgeSourced(g, k, u, static_cast<int>(cov.size())));
       cov.push_back(g.model[k]->estimate.cov);
     }
     const Eigen::MatrixXd C = CrossCovariance(T, T, cov);
@@ -557,7 +557,7 @@ class GraphRig {
         const int source = static_cast<int>(source_cov_.size());
         source_cov_.push_back(g_.model[k]->estimate.cov);
         T_[unknown] =
-            Compose(EdgeSourced(g_, static_cast<int>(k), unknown, known, source), *T_[known]);
+            Compose(EdgeSourced(g_, static_cast<int>(k), unknown, source), *T_[known]);
         Settle(unknown);
         rig_.cameras[unknown].via = CamName(report_, known) + " -> " + CamName(report_, unknown) +
                                     " (Model " + std::string(1, rig_.edges[k].model) + ")" +
