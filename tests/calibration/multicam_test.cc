@@ -138,10 +138,13 @@ TEST(MultiCamera, MixedPinholeAndFisheyeLineRig) {
   EXPECT_EQ(results["cameras"][1]["camera_model"], "pinhole-equi");
   const Json& rig = results["rig"];
   const std::vector<Rigid3> truth = TrueRig(set);
+  // Within 3 sigma; the floor (0.05 mm, 0.005 deg) is for the renders' corners, whose
+  // 0.015 px scatter makes sigma so small (about 0.013 mm) that the detector's systematic
+  // sub-0.02 px biases on the fisheye show (cam1 lands at 2.8 sigma).
   for (int k = 1; k < 3; ++k) {
     const PoseCheck c = CheckCamera(rig["cameras"][k], truth[k]);
-    EXPECT_LT(c.trans_mm, 3 * c.sigma_trans_mm) << "cam" << k;
-    EXPECT_LT(c.rot_deg, 3 * c.sigma_rot_deg) << "cam" << k;
+    EXPECT_LT(c.trans_mm, std::max(0.05, 3 * c.sigma_trans_mm)) << "cam" << k;
+    EXPECT_LT(c.rot_deg, std::max(0.005, 3 * c.sigma_rot_deg)) << "cam" << k;
   }
   // Every pair shares a board (cam0 and cam2 the one ahead, at the edges of their views):
   // three edges, one cycle, consistent.
