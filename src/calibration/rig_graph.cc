@@ -177,12 +177,27 @@ void CountCovisibility(const std::vector<PairCamera>& cameras, Eigen::MatrixXi* 
   }
 }
 
-std::vector<std::pair<int, int>> CandidatePairs(const Eigen::MatrixXi& common_board) {
+std::vector<std::pair<int, int>> CandidatePairs(const Eigen::MatrixXi& common_board,
+                                                int max_partners) {
   const int n = static_cast<int>(common_board.rows());
+  // Per camera its partners ranked by common-board frames (ties: the lower index first).
+  std::vector<std::set<int>> best(n);
+  for (int a = 0; a < n; ++a) {
+    std::vector<int> partners;
+    for (int b = 0; b < n; ++b) {
+      if (b != a && common_board(a, b) >= 2) partners.push_back(b);
+    }
+    std::stable_sort(partners.begin(), partners.end(),
+                     [&](int x, int y) { return common_board(a, x) > common_board(a, y); });
+    if (static_cast<int>(partners.size()) > max_partners) partners.resize(max_partners);
+    best[a].insert(partners.begin(), partners.end());
+  }
   std::vector<std::pair<int, int>> pairs;
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      if (b == a + 1 || (n >= 3 && common_board(a, b) >= 2)) pairs.emplace_back(a, b);
+      if (b == a + 1 || (n >= 3 && (best[a].count(b) || best[b].count(a)))) {
+        pairs.emplace_back(a, b);
+      }
     }
   }
   return pairs;

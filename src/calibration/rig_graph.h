@@ -53,8 +53,11 @@ void CountCovisibility(const std::vector<PairCamera>& cameras, Eigen::MatrixXi* 
                        Eigen::MatrixXi* common_board);
 
 // The pairs (a < b) to estimate: every consecutive pair, and with three or more cameras every
-// pair that sees a common board in at least 2 frames; sorted.
-std::vector<std::pair<int, int>> CandidatePairs(const Eigen::MatrixXi& common_board);
+// pair that sees a common board in at least 2 frames and is among the `max_partners` cameras
+// either of its cameras shares the most such frames with (a rig of many cameras around one
+// board would otherwise have N (N - 1) / 2 pairs); sorted.
+std::vector<std::pair<int, int>> CandidatePairs(const Eigen::MatrixXi& common_board,
+                                                int max_partners = 4);
 
 // Fills report->rig from the cameras and the estimated pairs (report->pairs): for one
 // camera the reference alone, for two the pair's recommendation, for three or more the

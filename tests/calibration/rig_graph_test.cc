@@ -25,6 +25,21 @@ TEST(RigGraph, SpanningForestTakesTheLightestEdgesAndSkipsMissingOnes) {
   EXPECT_EQ(cycles[0], (std::vector<int>{1, 0, 2}));  // 1 -> 0 -> 2, closed by the edge 1-2
 }
 
+TEST(RigGraph, CandidatePairsAreConsecutiveOrAmongTheBestCovisiblePartners) {
+  // Six cameras that all share a board; camera 0 shares the most with 5, then 4, 3, 2.
+  Eigen::MatrixXi common = Eigen::MatrixXi::Constant(6, 6, 10);
+  for (int k = 1; k < 6; ++k) common(0, k) = common(k, 0) = 10 + k;
+  const std::vector<std::pair<int, int>> all = CandidatePairs(common, 5);
+  EXPECT_EQ(all.size(), 15u);
+  const std::vector<std::pair<int, int>> capped = CandidatePairs(common, 1);
+  // Consecutive pairs, plus each camera's best partner: 0's is 5, every other camera's is 0.
+  EXPECT_EQ(capped, (std::vector<std::pair<int, int>>{
+                        {0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {1, 2}, {2, 3}, {3, 4}, {4, 5}}));
+  // Two cameras: the one pair; no common board: only the consecutive ones.
+  EXPECT_EQ(CandidatePairs(Eigen::MatrixXi::Zero(2, 2)).size(), 1u);
+  EXPECT_EQ(CandidatePairs(Eigen::MatrixXi::Zero(4, 4)).size(), 3u);
+}
+
 Matrix6d RandomCovariance(std::mt19937& rng, double scale) {
   std::normal_distribution<double> n(0, 1);
   Matrix6d a;
