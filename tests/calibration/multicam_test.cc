@@ -170,6 +170,11 @@ TEST(MultiCamera, GlimpsesOfOtherBoardsDoNotBreakTheIntrinsicsStart) {
 }
 
 TEST(MultiCamera, RearCameraOnVisualOdometryAttachesThroughModelC) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "120 frames of visual odometry take minutes under ASan; the visual-odometry "
+                  "path is sanitized by calibration/visual_odometry_calibrate_test and the rig "
+                  "graph by the other tests here";
+#endif
   const std::string set = Rendered("rig_board_and_scene");
   const std::string out = testing::MakeTempDir("multicam_vo");
   const Outcome r =
@@ -251,6 +256,10 @@ TEST(MultiCamera, CameraWithoutCommonFramesIsDiagnosedNotGuessed) {
 // The same through `rigcal calibrate --observations`: exit 3, the refusal on stderr, no
 // camchain.yaml.
 TEST(MultiCamera, UnconnectedCameraExitsThreeWithItsDiagnosis) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "detecting 160 images takes minutes under ASan; the same diagnosis is "
+                  "sanitized by CameraWithoutCommonFramesIsDiagnosedNotGuessed";
+#endif
   const std::string set = Rendered("surround_aprilgrid");
   const std::string obs = testing::MakeTempDir("multicam_unconnected_obs");
   {
