@@ -11,6 +11,7 @@ state() { local o=$1; if [ ! -e "$o" ]; then echo "no OUTDIR"; return; fi; local
 run() { local name=$1; local out=$2; shift 2; "$@" > $W/stdout 2> $W/stderr; local rc=$?
   local line=$(grep -m1 -E "error:|no calibration written|warning:" $W/stderr | cut -c1-150)
   [ -z "$line" ] && line=$(grep -m1 "recommended:" $W/stdout | cut -c1-100)
+  [ -z "$line" ] && line=$(grep -m1 "^wrote " $W/stdout | cut -c1-100)
   printf '| %s | %s | %s | %s |\n' "$name" "$rc" "${line//|/\\|}" "$(state $out)"; }
 echo "| case | exit | first line | OUTDIR afterwards |"; echo "|---|---|---|---|"
 run "well-posed stereo (reference)" $W/o0 $R calibrate $T/stereo_aprilgrid --out $W/o0
@@ -75,4 +76,4 @@ run "--models fisheye" $W/o40 $R calibrate $T/stereo_aprilgrid --models fisheye 
 run "--board-copies twice" $W/o41 $R calibrate $T/stereo_aprilgrid --board-copies twice --out $W/o41
 run "--max-image-pixels 1000" $W/o42 $R calibrate $T/stereo_aprilgrid --max-image-pixels 1000 --out $W/o42
 d=$(copy notarget); rm $d/target.yaml; run "no target.yaml" $W/o43 $R calibrate $d --out $W/o43
-d=$(copy one); rm -rf $d/cam1; run "one camera only" $W/o44 $R calibrate $d --out $W/o44
+d=$(copy one); rm -rf $d/cam1; run "one camera only (an intrinsics calibration)" $W/o44 $R calibrate $d --out $W/o44
