@@ -277,10 +277,11 @@ CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOption
   cam.reprojection_rms_px = st.poses.RmsPx();
   std::set<std::string> frames_used;  // a frame with two boards in view counts once
   for (const BoardPose& p : st.poses.poses) {
-    if (p.IsUsable()) frames_used.insert(p.frame_id);
+    if (!p.IsUsable()) continue;
+    frames_used.insert(p.frame_id);
+    cam.num_corners += p.num_corners;
   }
   cam.num_frames_used = static_cast<int>(frames_used.size());
-  for (const BoardPose& p : st.poses.poses) cam.num_corners += p.IsUsable() ? p.num_corners : 0;
   FillPlotData(cam.camera, obs, st.poses, input.targets, &cam);
   st.report = std::move(cam);
   return st;
@@ -409,7 +410,8 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
             : RefusedPair(a, b, untrusted);
   });
   std::vector<bool> adopted;
-  internal::BuildRig(input, options, pair_cameras, uses_vo, &report, &adopted);
+  internal::BuildRig(input, options, pair_cameras, uses_vo, any_board, common_board, &report,
+                     &adopted);
   AdoptAdjustedIntrinsics(adopted, &report);
   report.times.extrinsics_s = SecondsSince(t_extrinsics);
   return report;

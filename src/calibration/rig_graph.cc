@@ -213,14 +213,13 @@ struct Graph {
   std::vector<const ModelReport*> model;  // the recommended model, or nullptr
 };
 
-// The edge's estimate as the transform mapping camera `from` into camera `to`.
-Rigid3 EdgeTransform(const Graph& g, int k, int to, int from) {
+// The edge's estimate as the transform mapping its other end into camera `to`.
+Rigid3 EdgeTransform(const Graph& g, int k, int to) {
   const Rigid3& T_a_b = g.model[k]->estimate.T_a_b;
-  return to == g.ends[k].first && from == g.ends[k].second ? T_a_b : T_a_b.Inverse();
+  return to == g.ends[k].first ? T_a_b : T_a_b.Inverse();
 }
 
-// The same (`to` is one end, the other is mapped into it) with the edge's error as source
-// `source` (covariance: the estimate's, on T_a_b).
+// The same with the edge's error as source `source` (covariance: the estimate's, on T_a_b).
 SourcedTransform EdgeSourced(const Graph& g, int k, int to, int source) {
   SourcedTransform e;
   e.T = g.model[k]->estimate.T_a_b;
@@ -237,9 +236,6 @@ RigEdgeReport MakeEdge(const CalibrationReport& report, int pair_index) {
   e.camera_b = p.camera_b;
   e.pair = pair_index;
   e.model = p.recommended;
-  e.common_board_frames = report.rig.covisibility.size() > 0
-                              ? report.rig.covisibility(p.camera_a, p.camera_b)
-                              : 0;
   const ModelReport* m = p.Recommended();
   if (m != nullptr) {
     const EstimationResult& est = m->estimate;
@@ -272,7 +268,7 @@ void InitialTransforms(const Graph& g, const std::vector<bool>& in_forest, std::
         const int v = a == u ? b : a;
         if ((*root)[v] >= 0) continue;
         (*root)[v] = r;
-        (*T)[v] = EdgeTransform(g, static_cast<int>(k), v, u) * (*T)[u];
+        (*T)[v] = EdgeTransform(g, static_cast<int>(k), v) * (*T)[u];
         queue.push(v);
       }
     }
@@ -643,19 +639,21 @@ class GraphRig {
 
 void BuildRig(const CalibrationInput& input, const CalibrateOptions& options,
               const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
+              const Eigen::MatrixXi& any_board, const Eigen::MatrixXi& common_board,
               CalibrationReport* report, std::vector<bool>* intrinsics_adopted) {
   const int n = static_cast<int>(cameras.size());
   RigReport& rig = report->rig;
   rig = RigReport();
   intrinsics_adopted->assign(n, false);
-  Eigen::MatrixXi any;
-  CountCovisibility(cameras, &any, &rig.covisibility);
+  rig.covisibility = common_board;
   rig.cameras.assign(n, RigCameraPose());
   rig.cameras[0].connected = true;
   rig.cameras[0].via = "reference";
   for (size_t k = 0; k < report->pairs.size(); ++k) {
+    const PairReport& p = report->pairs[k];
     rig.edges.push_back(MakeEdge(*report, static_cast<int>(k)));
-    rig.edges.back().covisible_frames = any(report->pairs[k].camera_a, report->pairs[k].camera_b);
+    rig.edges.back().covisible_frames = any_board(p.camera_a, p.camera_b);
+    rig.edges.back().common_board_frames = common_board(p.camera_a, p.camera_b);
   }
   if (n == 1) {
     rig.method = "one camera: intrinsics only";

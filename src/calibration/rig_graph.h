@@ -63,8 +63,10 @@ std::vector<std::pair<int, int>> CandidatePairs(const Eigen::MatrixXi& common_bo
 // camera the reference alone, for two the pair's recommendation, for three or more the
 // graph, the joint adjustment and the cycles; the joint adjustment's refined intrinsics
 // replace the cameras' (report->cameras) and are flagged in `intrinsics_adopted`.
+// `any_board` and `common_board` are CountCovisibility's counts for `cameras`.
 void BuildRig(const CalibrationInput& input, const CalibrateOptions& options,
               const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
+              const Eigen::MatrixXi& any_board, const Eigen::MatrixXi& common_board,
               CalibrationReport* report, std::vector<bool>* intrinsics_adopted);
 
 }  // namespace rigcal::internal

@@ -48,13 +48,6 @@ bool RigReport::AllConnected() const {
   return !cameras.empty();
 }
 
-const PairReport* CalibrationReport::FindPair(int a, int b) const {
-  for (const PairReport& p : pairs) {
-    if (p.camera_a == a && p.camera_b == b) return &p;
-  }
-  return nullptr;
-}
-
 bool CalibrationReport::AllPairsCalibrated() const {
   for (const PairReport& p : pairs) {
     if (!p.recommended) return false;

@@ -110,6 +110,19 @@ Json ObservabilityJson(const ObservabilityDiagnosis& o) {
   return j;
 }
 
+// Per-axis standard deviations of T's rotation (deg) and of its translation vector (m, in
+// `sigma_trans`), from its left-perturbation covariance.
+Json PoseSigmas(const Rigid3& T, const Matrix6d& cov, Json* sigma_trans) {
+  const Eigen::Matrix3d cov_t = TranslationCovariance(T, cov);
+  Json sr = Json::array(), st = Json::array();
+  for (int i = 0; i < 3; ++i) {
+    sr.push_back(Number(std::sqrt(cov(i, i)) * kRadToDeg));
+    st.push_back(Number(std::sqrt(cov_t(i, i))));
+  }
+  *sigma_trans = st;
+  return sr;
+}
+
 Json ModelJson(const ModelReport& m) {
   Json j;
   j["status"] = ModelStatusName(m.status);
@@ -126,15 +139,11 @@ Json ModelJson(const ModelReport& m) {
   const bool ok = m.status == ModelStatus::kOk;
   const Rigid3 T = ToCnCnm1(e);
   const Matrix6d cov = ToCnCnm1Covariance(e);
-  const Eigen::Matrix3d cov_t = TranslationCovariance(T, cov);
   j["T"] = ok ? MatrixJson(T.ToMatrix()) : Json(nullptr);
   j["cov"] = ok ? MatrixJson(cov) : Json(nullptr);
-  Json sr = Json::array(), st = Json::array();
-  for (int i = 0; i < 3; ++i) {
-    sr.push_back(ok ? Number(std::sqrt(cov(i, i)) * kRadToDeg) : Json(nullptr));
-    st.push_back(ok ? Number(std::sqrt(cov_t(i, i))) : Json(nullptr));
-  }
-  j["sigma_rot_deg"] = sr;
+  const Json nulls = {nullptr, nullptr, nullptr};
+  Json st = nulls;
+  j["sigma_rot_deg"] = ok ? PoseSigmas(T, cov, &st) : nulls;
   j["sigma_trans_m"] = st;
   j["xi_norm_m"] = ok ? Number(e.xi_norm) : Json(nullptr);
   j["sigma_xi_norm_m"] = {{"estimator", ok ? Number(e.sigma_xi_norm) : Json(nullptr)},
@@ -167,17 +176,6 @@ Json ModelJson(const ModelReport& m) {
   if (!m.diagnosis.empty()) j["diagnosis"] = m.diagnosis;
   j["message"] = e.message;
   return j;
-}
-
-Json PoseSigmas(const Rigid3& T, const Matrix6d& cov, Json* sigma_trans) {
-  const Eigen::Matrix3d cov_t = TranslationCovariance(T, cov);
-  Json sr = Json::array(), st = Json::array();
-  for (int i = 0; i < 3; ++i) {
-    sr.push_back(Number(std::sqrt(cov(i, i)) * kRadToDeg));
-    st.push_back(Number(std::sqrt(cov_t(i, i))));
-  }
-  *sigma_trans = st;
-  return sr;
 }
 
 Json RigJson(const CalibrationReport& report) {
@@ -325,13 +323,7 @@ Camchain CamchainFromReport(const CalibrationReport& report) {
     return chain;
   }
   // Kalibr's chained form: T_cn_cnm1 = T_cn_ref * T_cnm1_ref^-1 (the reference is cam0).
-  for (int i = 1; i < n && i < static_cast<int>(rig.cameras.size()); ++i) {
-    const RigCameraPose& c = rig.cameras[i];
-    const RigCameraPose& prev = rig.cameras[i - 1];
-    if (!c.connected || !prev.connected) continue;
-    chain.cameras[i].T_cn_cnm1 =
-        i - 1 == rig.reference_camera ? c.T_cam_ref : c.T_cam_ref * prev.T_cam_ref.Inverse();
-  }
+  for (int i = 1; i < n; ++i) chain.cameras[i].T_cn_cnm1 = RigTransform(report, i, i - 1);
   return chain;
 }
 

@@ -253,8 +253,6 @@ struct CalibrationReport {
 
   // True when every pair has a recommended model.
   bool AllPairsCalibrated() const;
-  // The pair of cameras (a, b), a < b, or nullptr when it was not estimated.
-  const PairReport* FindPair(int a, int b) const;
   // Why no calibration may be written (exit status 3), one sentence each: cameras whose
   // intrinsics are unobservable, pairs without a usable model. Empty when all is well.
   std::vector<std::string> Refusals() const;

@@ -80,8 +80,9 @@ struct RigBundleAdjustmentOptions {
   // Outlier corners: after a solve, corners whose squared whitened residual exceeds the
   // chi2(2) quantile with upper-tail probability p = min(outlier_probability, 0.1 / corners)
   // (-2 ln p; 23.0 for 1e-5; the cap keeps the expected number of good corners rejected by
-  // chance below 0.1 on large problems) are rejected, largest first, at most max_outlier_fraction of all corners, and the problem
-  // is solved again; up to max_rejection_rounds rounds.
+  // chance below 0.1 on large problems) are rejected, largest first, at most
+  // max_outlier_fraction of all corners, and the problem is solved again; up to
+  // max_rejection_rounds rounds.
   bool reject_outliers = true;
   double outlier_probability = 1e-5;  // (0, 1)
   double max_outlier_fraction = 0.1;  // [0, 1)
