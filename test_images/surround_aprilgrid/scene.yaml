@@ -9,8 +9,11 @@
 # cam3), board 1 back-right (cam1, cam3), board 2 back-left (cam1, cam2),
 # board 3 front-left (cam0, cam2). Overlapping pairs: 0-2, 0-3, 1-2, 1-3. The
 # rig turns about its centre (yaw/pitch up to 0.3 rad, roll about cam0's axis
-# up to 0.35 rad, 7-33 deg between consecutive frames) with a few cm of
-# jitter. (640x400 rather than 640x480 keeps test_images/ under its size cap.)
+# up to 0.35 rad, 9-33 deg between consecutive frames) and moves up to 30 cm
+# toward and away from the boards (8 cm vertically): without that change of
+# distance, a camera's focal length and its position along its optical axis
+# trade off, and the calibrated intrinsics' errors dominate the rig's.
+# (640x400 rather than 640x480 keeps test_images/ under its size cap.)
 # Render: tools/make_test_images.sh (see test_images/README.md).
 seed: 1111
 camchain:
@@ -80,7 +83,7 @@ trajectory:
   pivot: [0.0, 0.0, -0.12]
   max_tilt: 0.3
   max_roll: 0.35
-  translation_jitter: [0.04, 0.03, 0.04]
+  translation_jitter: [0.3, 0.08, 0.3]
   rotation_step: [0.1, 0.6]
   min_visible_fraction: 0.5
   board_cameras: [0, 1, 2, 3]

@@ -14,6 +14,7 @@
 
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/io/target_yaml.h"
+#include "rigcal/render/observe.h"
 #include "rigcal/render/render_dataset.h"
 #include "rigcal/render/renderer.h"
 #include "rigcal/render/scene.h"
@@ -399,6 +400,36 @@ TEST(TestImagesTest, BoardAndSceneSetHasItsMotionAndViews) {
   EXPECT_GE(cam0_fraction.min, 0.9);
   EXPECT_GT(cam1_range.min, 1.0);
   EXPECT_LT(cam1_range.max, 6.0);
+}
+
+// The benchmarks' own scenes (tools/bench/scenes/, no shipped frames) stay valid: each reads
+// and makes its trajectory. line_stereo_down has the views bench_multicam relies on: the outer
+// cameras share board 0 in every frame, and the middle camera sees board 1 only.
+TEST(TestImagesTest, BenchmarkScenesMakeTheirTrajectories) {
+  const fs::path scenes = fs::path(kTestImages) / ".." / "tools" / "bench" / "scenes";
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(scenes)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scene scene = ReadSceneYaml(entry.path().string());
+    const Trajectory trajectory = MakeTrajectory(scene);
+    EXPECT_GE(trajectory.T_world_rig.size(), 40u);
+    ++count;
+  }
+  EXPECT_GE(count, 3);
+  const Scene bar = ReadSceneYaml((scenes / "line_stereo_down.yaml").string());
+  const std::vector<CameraObservations> obs = ObserveScene(bar, MakeTrajectory(bar), 0.0, 1);
+  ASSERT_EQ(obs.size(), 3u);
+  for (size_t f = 0; f < obs[0].frames.size(); ++f) {
+    auto boards = [&](int c) {
+      std::set<int> ids;
+      for (const BoardObservation& b : obs[c].frames[f].result.boards) ids.insert(b.board_id);
+      return ids;
+    };
+    EXPECT_EQ(boards(0), std::set<int>{0}) << f;
+    EXPECT_EQ(boards(1), std::set<int>{1}) << f;
+    EXPECT_EQ(boards(2), std::set<int>{0}) << f;
+  }
 }
 
 }  // namespace

@@ -1,16 +1,21 @@
 // Benchmark (not a test): rigcal's joint N-camera calibration against composing two-camera
 // calibrations along the folder order (what rigcal did before the camera graph, and what a
-// user of a pairwise tool gets), on the shipped multi-camera scenes with their truth:
+// user of a pairwise tool gets), on multi-camera scenes with their truth:
 //   surround_aprilgrid  4 cameras 90 deg apart, consecutive folders share no board
 //   line_mixed          3 cameras in a line, pinhole / fisheye / pinhole, partial overlap
+//   line_stereo_down    3 cameras in a line, the middle one looking down at its own board
+//                       (tools/bench/scenes/line_stereo_down.yaml)
 // Each seed draws detections of the scene's trajectory (render/observe.h: the true corners
 // plus N(0, sigma^2) pixel noise, as a detector returns them). Per seed and camera: the error
 // of T_cam_ref (mm, deg) for the joint solution and for the chained pairs, and the joint
 // covariance's NEES over all cameras (chi-square with 6 (N-1) dof when the covariance is
-// right). Then the time of 4 cameras x 200 frames (minimum of the repeats).
+// right), and the joint covariance of the farthest camera: the Cramer-Rao bound, so chained
+// error / bound is the most any estimator could gain over the chain. Then the time of 4
+// cameras x 200 frames (minimum of the repeats).
 //
 // Usage: build/bench_multicam [--seeds 5] [--frames 40] [--sigma 0.15] [--time-frames 200]
-//                             [--repeats 2] [--given] [--set surround_aprilgrid|line_mixed]
+//                             [--repeats 2] [--given]
+//                             [--set surround_aprilgrid|line_mixed|line_stereo_down|SCENE.yaml]
 // --given: the true intrinsics are given (not calibrated), isolating the extrinsics.
 #include <chrono>
 #include <cmath>
@@ -45,8 +50,12 @@ Error ErrorOf(const Rigid3& estimate, const Rigid3& truth) {
   return e;
 }
 
+// A shipped set's scene (test_images/SET/scene.yaml), or a scene file given by its path.
 Scene LoadScene(const std::string& set, int frames) {
-  Scene scene = ReadSceneYaml(std::string(RIGCAL_SOURCE_DIR) + "/test_images/" + set + "/scene.yaml");
+  const bool is_file = set.size() > 5 && set.compare(set.size() - 5, 5, ".yaml") == 0;
+  Scene scene = ReadSceneYaml(is_file ? set
+                                      : std::string(RIGCAL_SOURCE_DIR) + "/test_images/" + set +
+                                            "/scene.yaml");
   if (scene.trajectory_type == TrajectoryType::kSweep) scene.sweep.num_frames = frames;
   if (scene.trajectory_type == TrajectoryType::kSmooth) scene.smooth.num_frames = frames;
   return scene;
@@ -86,6 +95,7 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
   std::printf("%5s %-5s %12s %12s   %12s %12s\n", "seed", "cam", "joint mm", "joint deg",
               "chained mm", "chained deg");
   double joint_ss = 0, chain_ss = 0, joint_rot_ss = 0, chain_rot_ss = 0, nees_sum = 0;
+  double bound_ss = 0, bound_rot_ss = 0;  // the joint covariance's trace: the Cramer-Rao bound
   int nees_count = 0, far_count = 0;
   for (int s = 0; s < seeds; ++s) {
     const std::vector<CameraObservations> obs =
@@ -117,6 +127,10 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
         chain_ss += ec.mm * ec.mm;
         joint_rot_ss += ej.deg * ej.deg;
         chain_rot_ss += ec.deg * ec.deg;
+        if (c.connected) {
+          bound_rot_ss += c.cov.topLeftCorner<3, 3>().trace() * kRadToDeg * kRadToDeg;
+          bound_ss += 1e6 * c.cov.bottomRightCorner<3, 3>().trace();
+        }
         ++far_count;
       }
     }
@@ -130,6 +144,13 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
   std::printf("farthest camera (cam%d) RMS error: joint %.4f mm %.5f deg, chained pairs %.4f mm "
               "%.5f deg: chained/joint %.2fx (translation) %.2fx (rotation)\n",
               n - 1, jr, jd, cr, cd, cr / jr, cd / jd);
+  // No unbiased estimator beats the Cramer-Rao bound on average; the joint adjustment is the
+  // maximum-likelihood estimate of the whole rig, so its covariance is that bound, and chained
+  // RMS / bound is the largest ratio any estimator could reach against the chain.
+  const double br = std::sqrt(bound_ss / far_count), bd = std::sqrt(bound_rot_ss / far_count);
+  std::printf("Cramer-Rao bound of cam%d (joint covariance): %.4f mm %.5f deg; chained / bound "
+              "%.2fx (translation) %.2fx (rotation), the most any estimator could gain\n",
+              n - 1, br, bd, cr / br, cd / bd);
   const int dof = 6 * (n - 1) * nees_count;
   std::printf("joint NEES: %.1f over %d dof (mean %.2f per dof; 99%% band of the mean for this "
               "dof about [%.2f, %.2f])\n",
@@ -188,8 +209,17 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  for (const char* set : {"surround_aprilgrid", "line_mixed"}) {
-    if (seeds > 0 && (only.empty() || only == set)) rigcal::Accuracy(set, seeds, frames, sigma);
+  if (only.find(".yaml") != std::string::npos) {
+    if (seeds > 0) rigcal::Accuracy(only, seeds, frames, sigma);
+  } else {
+    const std::string line_stereo_down =
+        std::string(RIGCAL_SOURCE_DIR) + "/tools/bench/scenes/line_stereo_down.yaml";
+    for (const std::string& set : {std::string("surround_aprilgrid"), std::string("line_mixed"),
+                                   line_stereo_down}) {
+      const bool chosen = only.empty() || only == set ||
+                          (only == "line_stereo_down" && set == line_stereo_down);
+      if (seeds > 0 && chosen) rigcal::Accuracy(set, seeds, frames, sigma);
+    }
   }
   if (time_frames > 0) rigcal::Timing(time_frames, repeats, sigma);
   return 0;
