@@ -10,7 +10,8 @@
 // of T_cam_ref (mm, deg) for the joint solution and for the chained pairs, and the joint
 // covariance's NEES over all cameras (chi-square with 6 (N-1) dof when the covariance is
 // right), and the joint covariance of the farthest camera: the Cramer-Rao bound, so chained
-// error / bound is the most any estimator could gain over the chain. Then the time of 4
+// error / bound is the most any estimator could gain over the chain; the cycle checks' mean
+// d2 (6 for honest, independent edges) and how many were flagged. Then the time of 4
 // cameras x 200 frames (minimum of the repeats).
 //
 // Usage: build/bench_multicam [--seeds 5] [--frames 40] [--sigma 0.15] [--time-frames 200]
@@ -97,12 +98,19 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
   double joint_ss = 0, chain_ss = 0, joint_rot_ss = 0, chain_rot_ss = 0, nees_sum = 0;
   double bound_ss = 0, bound_rot_ss = 0;  // the joint covariance's trace: the Cramer-Rao bound
   int nees_count = 0, far_count = 0;
+  double cycle_d2_sum = 0;  // the cycle checks' statistics: chi-square with 6 dof each when honest
+  int cycle_count = 0, cycles_flagged = 0;
   for (int s = 0; s < seeds; ++s) {
     const std::vector<CameraObservations> obs =
         ObserveScene(scene, trajectory, sigma, 1701 + 7919 * s);
     std::vector<int> all(n);
     for (int k = 0; k < n; ++k) all[k] = k;
     const CalibrationReport joint = Run(scene, obs, all);
+    for (const RigCycleReport& cycle : joint.rig.cycles) {
+      cycle_d2_sum += cycle.mahalanobis2;
+      cycles_flagged += cycle.flagged;
+      ++cycle_count;
+    }
     // The chain: two-camera calibrations (k-1, k), composed from cam0.
     std::vector<Rigid3> chained(n);
     std::vector<bool> chain_ok(n, true);
@@ -151,6 +159,11 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
   std::printf("Cramer-Rao bound of cam%d (joint covariance): %.4f mm %.5f deg; chained / bound "
               "%.2fx (translation) %.2fx (rotation), the most any estimator could gain\n",
               n - 1, br, bd, cr / br, cd / bd);
+  if (cycle_count > 0) {
+    std::printf("cycle checks: mean d2 %.2f over %d cycles (6 when the edges' covariances are "
+                "right), %d flagged (expected %.2f at p = 0.0027)\n",
+                cycle_d2_sum / cycle_count, cycle_count, cycles_flagged, 0.0027 * cycle_count);
+  }
   const int dof = 6 * (n - 1) * nees_count;
   std::printf("joint NEES: %.1f over %d dof (mean %.2f per dof; 99%% band of the mean for this "
               "dof about [%.2f, %.2f])\n",
