@@ -182,7 +182,17 @@ IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixX
   a.coverage = static_cast<double>(std::count(cell.begin(), cell.end(), true)) / cell.size();
   const double lo = std::min(a.tilt_range_x_deg, a.tilt_range_y_deg);
   const double hi = std::max(a.tilt_range_x_deg, a.tilt_range_y_deg);
-  if (hi < kOneOrientationDeg) {
+  if (used == 0) {
+    // No board pose to measure tilts from: saying "one orientation" would misdiagnose it.
+    unobservable = true;
+    for (const char* p : {"fx", "fy", "cx", "cy"}) AddUnique(&a.weak_parameters, p);
+    a.reasons.push_back(Fmt("no view gave a usable board pose with these intrinsics (fx = %.1f "
+                            "px): the closed-form start failed, or the views are degenerate "
+                            "(corners nearly on one line, such as glimpses of one tag row at "
+                            "the image edge)",
+                            camera.fx()));
+    want_views = true;
+  } else if (hi < kOneOrientationDeg) {
     unobservable = true;
     for (const char* p : {"fx", "fy", "cx", "cy"}) AddUnique(&a.weak_parameters, p);
     a.reasons.push_back(Fmt("the board is seen under one orientation only (tilt ranges %.1f "
@@ -197,7 +207,7 @@ IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixX
                             a.tilt_range_x_deg, a.tilt_range_y_deg));
     want_tilt = true;
   }
-  if (a.coverage < kWeakCoverage) {
+  if (used > 0 && a.coverage < kWeakCoverage) {  // coverage of no pose says nothing
     weak = true;
     a.reasons.push_back(Fmt("the corners cover %.0f%% of the image (8 x 6 cells): distortion "
                             "is extrapolated elsewhere",

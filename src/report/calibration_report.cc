@@ -63,7 +63,10 @@ std::vector<std::string> CalibrationReport::Refusals() const {
       const std::vector<std::string>& rs = c.intrinsics.reasons;
       std::string r = rs.empty() ? "" : rs.back();
       for (const std::string& s : rs) {
-        if (s.find("one orientation") != std::string::npos) r = s;
+        if (s.find("one orientation") != std::string::npos ||
+            s.find("no view gave a usable board pose") != std::string::npos) {
+          r = s;
+        }
       }
       why.push_back(c.name + "'s intrinsics are unobservable: " + r +
                     (c.intrinsics.advice.empty() ? "" : ". " + c.intrinsics.advice));

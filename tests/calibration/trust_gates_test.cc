@@ -295,5 +295,47 @@ TEST(TrustGates, WellPosedStereoPassesEveryGate) {
   EXPECT_FALSE(Contains(html, "id=\"refused\""));
 }
 
+// A camera whose every view failed planar PnP (here: a closed-form start 11x too long for the
+// image) has no board pose to measure tilts from. The gate says so, instead of blaming "one
+// orientation" (what it said before: tilt ranges of 0.0 deg from no pose at all).
+TEST(TrustGates, NoUsableBoardPoseIsNotCalledOneOrientation) {
+  const Camera camera{CameraModelId::kPinholeRadtan, 640, 480,
+                      {7245.2, 7244.0, 319.2, 240.8, 0.0, 0.0, 0.0, 0.0}};
+  CameraObservations obs;
+  obs.camera_name = "cam0";
+  FrameObservations frame;
+  frame.frame_id = "1700000000000000000";
+  BoardObservation board;
+  for (int i = 0; i < 8; ++i) {
+    CornerObservation c;
+    c.corner_id = i;
+    c.pixel = Eigen::Vector2d(600.0 + i, 20.0 + 50.0 * i);
+    c.point_in_board = Eigen::Vector3d(0.0, 0.03 * i, 0.0);
+    board.corners.push_back(c);
+  }
+  frame.result.boards.push_back(board);
+  obs.frames.push_back(frame);
+  const IntrinsicsAssessment a =
+      internal::AssessIntrinsics(camera, Eigen::MatrixXd(), obs, CameraBoardPoses());
+  EXPECT_EQ(a.status, IntrinsicsStatus::kUnobservable);
+  bool said = false;
+  for (const std::string& reason : a.reasons) {
+    EXPECT_FALSE(Contains(reason, "one orientation")) << reason;
+    said |= Contains(reason, "no view gave a usable board pose") && Contains(reason, "7245.2");
+  }
+  EXPECT_TRUE(said);
+  EXPECT_FALSE(a.advice.empty());
+  // Nor does it report the coverage of no pose as a reason; the refusal names the cause.
+  for (const std::string& reason : a.reasons) EXPECT_FALSE(Contains(reason, "cover")) << reason;
+  CalibrationReport report;
+  CameraReport cam;
+  cam.name = "cam0";
+  cam.intrinsics = a;
+  report.cameras.push_back(cam);
+  ASSERT_EQ(report.Refusals().size(), 1u);
+  EXPECT_TRUE(Contains(report.Refusals()[0], "no view gave a usable board pose"))
+      << report.Refusals()[0];
+}
+
 }  // namespace
 }  // namespace rigcal::calibrate_test

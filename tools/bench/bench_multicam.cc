@@ -18,6 +18,7 @@
 //                             [--repeats 2] [--given]
 //                             [--set surround_aprilgrid|line_mixed|line_stereo_down|SCENE.yaml]
 // --given: the true intrinsics are given (not calibrated), isolating the extrinsics.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -100,12 +101,16 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
   int nees_count = 0, far_count = 0;
   double cycle_d2_sum = 0;  // the cycle checks' statistics: chi-square with 6 dof each when honest
   int cycle_count = 0, cycles_flagged = 0;
+  double joint_s = INFINITY;  // the fastest of the seeds' joint calibrations
   for (int s = 0; s < seeds; ++s) {
     const std::vector<CameraObservations> obs =
         ObserveScene(scene, trajectory, sigma, 1701 + 7919 * s);
     std::vector<int> all(n);
     for (int k = 0; k < n; ++k) all[k] = k;
+    const auto t0 = std::chrono::steady_clock::now();
     const CalibrationReport joint = Run(scene, obs, all);
+    joint_s = std::min(
+        joint_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     for (const RigCycleReport& cycle : joint.rig.cycles) {
       cycle_d2_sum += cycle.mahalanobis2;
       cycles_flagged += cycle.flagged;
@@ -119,6 +124,10 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
       const std::optional<Rigid3> T = RigTransform(pair, 1, 0);
       chain_ok[k] = chain_ok[k - 1] && T.has_value();
       if (chain_ok[k]) chained[k] = *T * chained[k - 1];
+    }
+    // A camera left out shows as nan below; say why.
+    if (!joint.rig.AllConnected()) {
+      for (const std::string& r : joint.Refusals()) std::printf("  refused: %s\n", r.c_str());
     }
     Eigen::VectorXd stacked(6 * (n - 1));
     bool all_connected = joint.rig.AllConnected();
@@ -164,6 +173,8 @@ void Accuracy(const std::string& set, int seeds, int frames, double sigma) {
                 "right), %d flagged (expected %.2f at p = 0.0027)\n",
                 cycle_d2_sum / cycle_count, cycle_count, cycles_flagged, 0.0027 * cycle_count);
   }
+  std::printf("joint calibration of %d cameras x %d frames: %.2f s (fastest seed)\n", n,
+              frames, joint_s);
   const int dof = 6 * (n - 1) * nees_count;
   std::printf("joint NEES: %.1f over %d dof (mean %.2f per dof; 99%% band of the mean for this "
               "dof about [%.2f, %.2f])\n",
