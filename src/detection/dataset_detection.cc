@@ -1,10 +1,8 @@
 #include "rigcal/detection/dataset_detection.h"
 
 #include <algorithm>
-#include <atomic>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include <opencv2/calib3d.hpp>
 
@@ -48,39 +46,25 @@ DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
       tasks.push_back(std::move(t));
     }
   }
-  const int num_threads =
-      std::max(1, std::min<int>(ResolveThreads(options.num_threads), static_cast<int>(tasks.size())));
-  Progress progress(options.progress_label, static_cast<int>(tasks.size()), "images",
-                    options.show_progress);
-  std::atomic<size_t> next{0};
-  std::mutex callback_mutex, error_mutex;
-  std::string worker_error;
-  std::vector<std::thread> workers;
-  for (int i = 0; i < num_threads; ++i) {
-    workers.emplace_back([&]() {
-      try {
-        BoardDetector detector(targets, options.detector);
-        for (size_t k = next++; k < tasks.size(); k = next++) {
-          Task& t = tasks[k];
-          cv::Mat gray;
-          t.result = detector.DetectFile(t.path, 0, 0, &gray);
-          t.width = gray.cols;
-          t.height = gray.rows;
-          if (options.on_image && !gray.empty()) {
-            std::lock_guard<std::mutex> lock(callback_mutex);
-            options.on_image(t.camera, t.path, gray, t.result);
-          }
-          progress.Tick();
+  const int num_tasks = static_cast<int>(tasks.size());
+  const int num_threads = ThreadsFor(num_tasks, options.num_threads);
+  Progress progress(options.progress_label, num_tasks, "images", options.show_progress);
+  std::mutex callback_mutex;
+  // One detector per thread (it keeps the AprilTag detector and its buffers).
+  ParallelForWithState(
+      num_tasks, num_threads, [&] { return BoardDetector(targets, options.detector); },
+      [&](BoardDetector& detector, int k) {
+        Task& t = tasks[k];
+        cv::Mat gray;
+        t.result = detector.DetectFile(t.path, 0, 0, &gray);
+        t.width = gray.cols;
+        t.height = gray.rows;
+        if (options.on_image && !gray.empty()) {
+          std::lock_guard<std::mutex> lock(callback_mutex);
+          options.on_image(t.camera, t.path, gray, t.result);
         }
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        worker_error = e.what();
-        next = tasks.size();
-      }
-    });
-  }
-  for (auto& w : workers) w.join();
-  if (!worker_error.empty()) throw std::runtime_error(worker_error);
+        progress.Tick();
+      });
 
   DatasetDetection out;
   out.num_threads_used = num_threads;

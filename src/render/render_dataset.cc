@@ -1,13 +1,9 @@
 #include "rigcal/render/render_dataset.h"
 
-#include <atomic>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +11,7 @@
 #include "rigcal/io/target_yaml.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/parallel.h"
 
 namespace rigcal {
 namespace fs = std::filesystem;
@@ -190,9 +187,7 @@ RenderSummary RenderDataset(const Scene& scene, const RenderOptions& options,
   }
   const int num_frames = trajectory.NumFrames();
   const int num_cameras = static_cast<int>(scene.cameras.size());
-  int num_threads = options.num_threads > 0 ? options.num_threads
-                                            : static_cast<int>(std::thread::hardware_concurrency());
-  num_threads = std::max(1, std::min(num_threads, num_frames));
+  const int num_threads = ThreadsFor(num_frames, options.num_threads);
 
   const std::vector<BoardTexture> textures = MakeBoardTextures(scene);
   const std::vector<BoardTexture> plane_textures = MakePlaneTextures(scene);
@@ -213,37 +208,22 @@ RenderSummary RenderDataset(const Scene& scene, const RenderOptions& options,
   }
 
   const auto start = std::chrono::steady_clock::now();
-  std::atomic<int> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  auto worker = [&] {
-    try {
-      for (int f = next++; f < num_frames; f = next++) {
-        for (int c = 0; c < num_cameras; ++c) {
-          const Rigid3 T_world_cam = trajectory.T_world_rig[f] * scene.T_cam_rig[c].Inverse();
-          const std::vector<PlaneView> planes =
-              PlaneViews(scene, plane_textures, c, trajectory.T_world_rig[f]);
-          const std::vector<double> radiance = RenderRadiance(
-              rays[c], views[f][c], planes, T_world_cam.RotationMatrix(), background);
-          const GrayImage image =
-              ApplyEffects(radiance, scene.cameras[c].width, scene.cameras[c].height, scene.image,
-                           MixSeed(scene.seed, 0x6e6fULL, static_cast<uint64_t>(f), static_cast<uint64_t>(c)));
-          corners[f][c] = VisibleCorners(scene.cameras[c], views[f][c], planes);
-          const fs::path path = fs::path(out_dir) / ("cam" + std::to_string(c)) /
-                                (std::to_string(trajectory.timestamps_ns[f]) + ".png");
-          WriteFileAtomically(path.string(), EncodePng(image, options.png_compression));
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = num_frames;
+  ParallelFor(num_frames, num_threads, [&](int f) {
+    for (int c = 0; c < num_cameras; ++c) {
+      const Rigid3 T_world_cam = trajectory.T_world_rig[f] * scene.T_cam_rig[c].Inverse();
+      const std::vector<PlaneView> planes =
+          PlaneViews(scene, plane_textures, c, trajectory.T_world_rig[f]);
+      const std::vector<double> radiance =
+          RenderRadiance(rays[c], views[f][c], planes, T_world_cam.RotationMatrix(), background);
+      const GrayImage image =
+          ApplyEffects(radiance, scene.cameras[c].width, scene.cameras[c].height, scene.image,
+                       MixSeed(scene.seed, 0x6e6fULL, static_cast<uint64_t>(f), static_cast<uint64_t>(c)));
+      corners[f][c] = VisibleCorners(scene.cameras[c], views[f][c], planes);
+      const fs::path path = fs::path(out_dir) / ("cam" + std::to_string(c)) /
+                            (std::to_string(trajectory.timestamps_ns[f]) + ".png");
+      WriteFileAtomically(path.string(), EncodePng(image, options.png_compression));
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < num_threads; ++t) threads.emplace_back(worker);
-  for (auto& thread : threads) thread.join();
-  if (error) std::rethrow_exception(error);
+  });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -3,18 +3,16 @@
 #include <time.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <limits>
-#include <mutex>
-#include <thread>
 
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/uncertainty/table1_prediction.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/parallel.h"
 
 namespace rigcal {
 namespace {
@@ -309,35 +307,14 @@ SimulationResult RunSimulation(const SimulationOptions& options,
   result.options = options;
   const int num_thetas = static_cast<int>(options.thetas.size());
   const int total = num_thetas * options.trials;
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min(threads, total));
+  const int threads = ThreadsFor(total, options.threads);
   result.threads_used = threads;
 
   const TrialRunner runner(options, peers);
   std::vector<TrialOutcome> outcomes(total);
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto work = [&]() {
-    while (true) {
-      const int task = next.fetch_add(1);
-      if (task >= total) return;
-      try {
-        outcomes[task] = runner.Run(task / options.trials, task % options.trials);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next.store(total);
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  ParallelFor(total, threads, [&](int task) {
+    outcomes[task] = runner.Run(task / options.trials, task % options.trials);
+  });
 
   // Reduction in (theta, model, method, trial) order.
   std::vector<double> ml_seconds(options.models.size(), 0.0);

@@ -1,10 +1,16 @@
-// ParallelFor: body(i) for i in [0, n) on up to `num_threads` threads.
+// rigcal's one worker loop: body(i) for i in [0, n) on up to `num_threads` threads.
+//
+//   ParallelFor(n, threads, body)                   body(i)
+//   ParallelForWithState(n, threads, make, body)    body(state, i), one state per thread
 //
 // Work is handed out by an atomic counter; each body writes only its own
 // outputs (index i), so results do not depend on the thread count or on the
-// scheduling. An exception thrown by a body stops the hand-out; the one of the
-// lowest index is rethrown after every thread has joined. num_threads <= 0
-// means std::thread::hardware_concurrency().
+// scheduling. The stateful form is for per-thread resources that are costly to
+// build and not safe to share (a detector, a scratch buffer): make() runs once
+// on each thread that takes work, before its first index. An exception thrown
+// by make() or a body stops the hand-out; the one of the lowest index is
+// rethrown after every thread has joined (make()'s counts as that thread's
+// first index). num_threads <= 0 means std::thread::hardware_concurrency().
 #pragma once
 
 #include <algorithm>
@@ -21,29 +27,42 @@ inline int ResolveThreads(int num_threads) {
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-template <typename Body>
-void ParallelFor(int n, int num_threads, const Body& body) {
-  const int threads = std::max(1, std::min(ResolveThreads(num_threads), n));
-  if (threads == 1) {
-    for (int i = 0; i < n; ++i) body(i);
-    return;
-  }
+// The number of threads ParallelFor uses for n items: at least 1, at most n.
+inline int ThreadsFor(int n, int num_threads) {
+  return std::max(1, std::min(ResolveThreads(num_threads), n));
+}
+
+template <typename MakeState, typename Body>
+void ParallelForWithState(int n, int num_threads, const MakeState& make_state,
+                          const Body& body) {
+  if (n <= 0) return;
+  const int threads = ThreadsFor(n, num_threads);
   std::atomic<int> next{0};
   std::mutex mutex;
   int error_index = n;
   std::exception_ptr error;
+  auto fail = [&](int i) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (i < error_index) {
+      error_index = i;
+      error = std::current_exception();
+    }
+    next = n;
+  };
   auto work = [&] {
-    for (int i = next++; i < n; i = next++) {
-      try {
-        body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (i < error_index) {
-          error_index = i;
-          error = std::current_exception();
+    int i = next++;
+    if (i >= n) return;
+    try {
+      auto state = make_state();
+      for (; i < n; i = next++) {
+        try {
+          body(state, i);
+        } catch (...) {
+          fail(i);
         }
-        next = n;
       }
+    } catch (...) {
+      fail(i);
     }
   };
   std::vector<std::thread> pool;
@@ -51,6 +70,15 @@ void ParallelFor(int n, int num_threads, const Body& body) {
   work();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+template <typename Body>
+void ParallelFor(int n, int num_threads, const Body& body) {
+  if (ThreadsFor(n, num_threads) == 1) {
+    for (int i = 0; i < n; ++i) body(i);
+    return;
+  }
+  ParallelForWithState(n, num_threads, [] { return 0; }, [&](int&, int i) { body(i); });
 }
 
 }  // namespace rigcal
