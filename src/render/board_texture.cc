@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <apriltag/apriltag.h>
-#include <apriltag/tag36h11.h>
-
+#include "rigcal/board/tag36h11.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
@@ -110,30 +108,7 @@ const char* BoardFlavourName(BoardFlavour flavour) {
   return flavour == BoardFlavour::kKalibr ? "kalibr" : "apriltag";
 }
 
-std::vector<bool> Tag36h11Bits(int tag_id) {
-  RIGCAL_CHECK(tag_id >= 0 && tag_id < kNumTag36h11Codes) << "tag id " << tag_id;
-  struct Family {
-    apriltag_family_t* family = tag36h11_create();
-    ~Family() { tag36h11_destroy(family); }
-  };
-  static const Family family;  // read-only after construction (thread-safe init)
-  const apriltag_family_t* f = family.family;
-  RIGCAL_CHECK_EQ(f->nbits, 36u);
-  RIGCAL_CHECK_EQ(f->width_at_border, 8);
-  std::vector<bool> bits(36, false);
-  const uint64_t code = f->codes[tag_id];
-  // As apriltag_to_image(): bit i (most significant first) sits at
-  // (bit_x[i], bit_y[i]) of the 8x8 black square, border at 0 and 7.
-  for (uint32_t i = 0; i < f->nbits; ++i) {
-    if (code & (uint64_t{1} << (f->nbits - i - 1))) {
-      const int col = static_cast<int>(f->bit_x[i]) - 1;
-      const int row = static_cast<int>(f->bit_y[i]) - 1;
-      RIGCAL_CHECK(col >= 0 && col < 6 && row >= 0 && row < 6);
-      bits[row * 6 + col] = true;
-    }
-  }
-  return bits;
-}
+std::vector<bool> Tag36h11Bits(int tag_id) { return Tag36h11Codes::Get().Bits(tag_id); }
 
 int BoardTexture::CellX(double x) const {
   const auto it = std::upper_bound(x_breaks.begin(), x_breaks.end(), x);
