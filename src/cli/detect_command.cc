@@ -1,28 +1,21 @@
 #include "rigcal/cli/detect_command.h"
 
-#include <unistd.h>
-
-#include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <iostream>
-#include <map>
-#include <mutex>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "rigcal/cli/command.h"
 #include "rigcal/detection/board_detector.h"
 #include "rigcal/detection/dataset_detection.h"
+#include "rigcal/detection/detection_drawing.h"
 #include "rigcal/detection/observation_io.h"
 #include "rigcal/io/dataset.h"
 #include "rigcal/io/target_yaml.h"
+#include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal::cli {
@@ -30,20 +23,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void Draw(const cv::Mat& gray, const DetectionResult& r, const std::string& path) {
-  cv::Mat image;
-  cv::cvtColor(gray, image, cv::COLOR_GRAY2BGR);
-  for (const auto& b : r.boards) {
-    for (const auto& c : b.corners) {
-      const cv::Point p(static_cast<int>(std::lround(c.pixel.x() * 16)),
-                        static_cast<int>(std::lround(c.pixel.y() * 16)));
-      cv::circle(image, p, 3 * 16, cv::Scalar(0, 200, 0), 1, cv::LINE_AA, 4);
-      cv::putText(image, std::to_string(c.corner_id),
-                  cv::Point(static_cast<int>(c.pixel.x()) + 3, static_cast<int>(c.pixel.y()) - 3),
-                  cv::FONT_HERSHEY_PLAIN, 0.6, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
-    }
-  }
-  cv::imwrite(path, image);
+// Written whole or not at all, like every other output.
+void WriteDrawing(const cv::Mat& gray, const DetectionResult& result, const std::string& path) {
+  std::vector<uchar> png;
+  cv::imencode(".png", DrawDetections(gray, result), png);
+  WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 
 }  // namespace
@@ -106,7 +90,7 @@ int RunDetect(int argc, char** argv) {
   if (draw) {
     detect_options.on_image = [&](int camera, const std::string& path, const cv::Mat& gray,
                                   const DetectionResult& result) {
-      Draw(gray, result,
+      WriteDrawing(gray, result,
            (fs::path(out_dir) / "draw" / dataset.cameras[camera].name /
             (fs::path(path).stem().string() + ".png"))
                .string());

@@ -1,11 +1,12 @@
-# Board detection (AprilGrids, checkerboards) and observation files. The only
-# module that sees apriltag; sees OpenCV.
+# Board detection (AprilGrids, checkerboards) and observation files. Runs
+# apriltag's quad detector (board only reads its code table); sees OpenCV.
 rigcal_add_library(detection
   SRCS
     aprilgrid_detector.cc
     board_detector.cc
     checkerboard_detector.cc
     dataset_detection.cc
+    detection_drawing.cc
     corner_refinement.cc
     homography.cc
     observation.cc
