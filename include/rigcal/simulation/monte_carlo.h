@@ -125,7 +125,8 @@ struct SimulationResult {
 // Derives the seed of trial `trial` at theta index `theta_index` (SplitMix64 of the three).
 uint64_t TrialSeed(uint64_t seed, int theta_index, int trial);
 
-// Runs the sweep on options.threads std::threads. Throws CheckError if options.Check() fails.
+// Runs the sweep on options.threads threads (util/parallel.h; results do not depend on the
+// count). Throws CheckError if options.Check() fails.
 SimulationResult RunSimulation(const SimulationOptions& options,
                                const std::vector<PeerSolver>& peers = {});
 
