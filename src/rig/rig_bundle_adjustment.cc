@@ -532,6 +532,194 @@ std::string Termination(const ceres::Solver::Summary& summary) {
   }
 }
 
+// Solves, re-estimates the pixel sigmas (kResiduals) and rejects outliers, round after round,
+// until no corner is rejected or the rounds run out. Returns the last solve's summary.
+ceres::Solver::Summary SolveWithRejection(const RigBundleAdjustmentOptions& options,
+                                          RigProblemData* data,
+                                          RigBundleAdjustmentResult* result) {
+  const int n = static_cast<int>(data->cameras.size());
+  const int total_corners = data->NumUsedCorners();
+  int corners_rejected = 0;
+  ceres::Solver::Summary summary;
+  for (int round = 0;; ++round) {
+    summary = Solve(data, options);
+    result->iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable()) break;
+    if (options.noise_model == PixelNoiseModel::kResiduals) {
+      const std::vector<double> before = data->sigma_px;
+      EstimateSigma(options, data);
+      bool changed = false;
+      for (int k = 0; k < n; ++k) changed |= std::abs(data->sigma_px[k] / before[k] - 1.0) > 0.02;
+      if (changed && n > 1 && options.per_camera_sigma) {
+        summary = Solve(data, options);
+        result->iterations += static_cast<int>(summary.iterations.size());
+        EstimateSigma(options, data);
+      }
+    }
+    if (!options.reject_outliers || round >= options.max_rejection_rounds) break;
+    if (RejectOutliers(options, total_corners, data, &result->rejected_views,
+                       &corners_rejected) == 0) {
+      break;
+    }
+  }
+  return summary;
+}
+
+// The solved problem's figures: per camera its views, corners, RMS and estimates; chi2 and
+// dof; the frames used and their poses; the board-to-board transforms of rigid boards.
+void CollectStatistics(const std::vector<CameraObservations>& observations,
+                       const TargetSet& targets, const RigProblemData& data,
+                       RigBundleAdjustmentResult* result) {
+  const int n = static_cast<int>(data.cameras.size());
+  result->cameras.resize(n);
+  std::vector<double> ss(n, 0.0);
+  std::set<int> frames_used;
+  for (const RigView& v : data.views) {
+    RigCameraResult& cam = result->cameras[v.camera];
+    for (const RigCorner& c : v.corners) {
+      if (!v.used) break;
+      if (!c.used) {
+        ++cam.num_corners_rejected;
+        continue;
+      }
+      const Eigen::Vector2d r = data.Residual(v, c);
+      ss[v.camera] += r.squaredNorm();
+      result->chi2 += r.squaredNorm() / std::pow(data.CornerSigma(v, c), 2);
+      ++cam.num_corners;
+    }
+    if (v.used) {
+      ++cam.num_views;
+      frames_used.insert(v.frame);
+    }
+  }
+  double total_ss = 0.0;
+  for (int k = 0; k < n; ++k) {
+    RigCameraResult& cam = result->cameras[k];
+    cam.camera_name = observations[k].camera_name;
+    cam.camera = data.cameras[k];
+    cam.intrinsics_refined = data.refine_intrinsics[k];
+    cam.T_cam_cam0 = UnpackRigid3(data.T_cam_cam0[k].data());
+    cam.sigma_px = data.sigma_px[k];
+    cam.rms_px = cam.num_corners > 0 ? std::sqrt(ss[k] / cam.num_corners) : 0.0;
+    total_ss += ss[k];
+    result->num_corners_used += cam.num_corners;
+    result->num_corners_rejected += cam.num_corners_rejected;
+  }
+  result->rms_px =
+      result->num_corners_used > 0 ? std::sqrt(total_ss / result->num_corners_used) : 0;
+  result->dof = 2 * result->num_corners_used - data.NumFreeParameters();
+  result->chi2_per_dof = result->dof > 0 ? result->chi2 / result->dof : 0.0;
+  for (int f : frames_used) result->used_frames.push_back(data.frame_ids[f]);
+  result->num_frames_used = static_cast<int>(frames_used.size());
+  for (size_t i = 0; i < data.poses.size(); ++i) {
+    int corners = 0;
+    for (const RigView& v : data.views) {
+      if (v.used && v.pose == static_cast<int>(i)) corners += v.NumUsedCorners();
+    }
+    if (corners == 0) continue;
+    result->frame_poses.push_back({data.frame_ids[data.pose_frame[i]],
+                                   targets.board(data.pose_board[i]).id(),
+                                   UnpackRigid3(data.poses[i].data()), corners});
+  }
+  if (data.topology == BoardTopology::kRigid) {
+    const std::vector<bool> active_boards = internal::ActiveBoards(data);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int b = 0; b < targets.NumBoards(); ++b) {
+        if ((pass == 0) != (b == data.reference_board)) continue;
+        if (b != data.reference_board && !active_boards[b]) continue;
+        RigBoardResult board;
+        board.board_id = targets.board(b).id();
+        board.T_ref_board = UnpackRigid3(data.T_ref_board[b].data());
+        result->boards.push_back(board);
+      }
+    }
+  }
+}
+
+// Marginal information of T_camk_cam0 at offset `o` of `info` (the pseudo-inverse of the
+// rest when it is singular).
+Matrix6d MarginalInformation(const Eigen::MatrixXd& info, int o) {
+  const int m = static_cast<int>(info.rows());
+  std::vector<int> rest;
+  for (int i = 0; i < m; ++i) {
+    if (i < o || i >= o + 6) rest.push_back(i);
+  }
+  Eigen::MatrixXd mrr(rest.size(), rest.size()), mkr(6, rest.size());
+  for (size_t i = 0; i < rest.size(); ++i) {
+    for (size_t j = 0; j < rest.size(); ++j) mrr(i, j) = info(rest[i], rest[j]);
+    for (int j = 0; j < 6; ++j) mkr(j, i) = info(o + j, rest[i]);
+  }
+  Matrix6d fk = info.block<6, 6>(o, o);
+  if (!rest.empty()) {
+    fk -= mkr * Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(mrr).solve(
+                    Eigen::MatrixXd(mkr.transpose()));
+  }
+  return fk;
+}
+
+// Observability of every camera's extrinsics and, when the information is regular, the
+// covariances of extrinsics, intrinsics and rigid boards. Sets result->status to
+// kUnobservable (and returns why) when some direction is not determined.
+std::string AddObservabilityAndCovariance(const RigBundleAdjustmentOptions& options,
+                                          const TargetSet& targets, RigProblemData& data,
+                                          RigBundleAdjustmentResult* result) {
+  const int n = static_cast<int>(data.cameras.size());
+  const std::vector<bool> active_cameras = internal::ActiveCameras(data);
+  std::string problems;
+  for (int k = 1; k < n; ++k) {
+    if (!active_cameras[k]) {
+      result->status = EstimationStatus::kUnobservable;
+      problems += "camera " + std::to_string(k) + " has no usable view; ";
+      result->cameras[k].observability.directions.push_back(
+          "unobservable: all of T_cam" + std::to_string(k) + "_cam0: the camera has no usable view");
+    }
+  }
+  if (!options.compute_covariance) return problems;
+  const internal::RigInformation info = internal::ComputeRigInformation(data);
+  if (!info.ok) {
+    result->status = EstimationStatus::kUnobservable;
+    problems += info.message + "; ";
+  }
+  const int m = static_cast<int>(info.info.rows());
+  for (int k = 1; k < n && m > 0; ++k) {
+    const int o = info.extrinsic_offset[k];
+    if (o < 0) continue;
+    RigCameraResult& cam = result->cameras[k];
+    cam.observability = internal::DiagnoseCamera(data, k, MarginalInformation(info.info, o),
+                                                 options, &cam.view_sigma_rot,
+                                                 &cam.view_sigma_trans);
+    if (cam.observability.num_unobservable > 0) {
+      result->status = EstimationStatus::kUnobservable;
+      problems += "T_cam" + std::to_string(k) + "_cam0 has unobservable directions; ";
+    }
+  }
+  if (!info.ok) return problems;
+  result->extrinsics_cov = Eigen::MatrixXd::Zero(6 * (n - 1), 6 * (n - 1));
+  for (int a = 1; a < n; ++a) {
+    for (int b = 1; b < n; ++b) {
+      const int oa = info.extrinsic_offset[a], ob = info.extrinsic_offset[b];
+      if (oa < 0 || ob < 0) continue;
+      result->extrinsics_cov.block<6, 6>(6 * (a - 1), 6 * (b - 1)) = info.cov.block<6, 6>(oa, ob);
+    }
+    if (info.extrinsic_offset[a] >= 0) {
+      result->cameras[a].cov =
+          info.cov.block<6, 6>(info.extrinsic_offset[a], info.extrinsic_offset[a]);
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    const int o = info.intrinsics_offset[k];
+    const int p = static_cast<int>(data.cameras[k].params.size());
+    if (o >= 0) result->cameras[k].intrinsics_cov = info.cov.block(o, o, p, p);
+  }
+  for (RigBoardResult& board : result->boards) {
+    for (int b = 0; b < targets.NumBoards(); ++b) {
+      const int o = info.board_offset[b];
+      if (targets.board(b).id() == board.board_id && o >= 0) board.cov = info.cov.block<6, 6>(o, o);
+    }
+  }
+  return problems;
+}
+
 }  // namespace
 
 RigBundleAdjustmentResult RunRigBundleAdjustment(
@@ -559,174 +747,16 @@ RigBundleAdjustmentResult RunRigBundleAdjustment(
     result.message = problem;
     return result;
   }
-  const int total_corners = data.NumUsedCorners();
-  int corners_rejected = 0;
-  std::vector<int> per_camera_rejected(n, 0);
-  ceres::Solver::Summary summary;
-  for (int round = 0;; ++round) {
-    summary = Solve(&data, options);
-    result.iterations += static_cast<int>(summary.iterations.size());
-    if (!summary.IsSolutionUsable()) break;
-    if (options.noise_model == PixelNoiseModel::kResiduals) {
-      const std::vector<double> before = data.sigma_px;
-      EstimateSigma(options, &data);
-      bool changed = false;
-      for (int k = 0; k < n; ++k) changed |= std::abs(data.sigma_px[k] / before[k] - 1.0) > 0.02;
-      if (changed && n > 1 && options.per_camera_sigma) {
-        summary = Solve(&data, options);
-        result.iterations += static_cast<int>(summary.iterations.size());
-        EstimateSigma(options, &data);
-      }
-    }
-    if (!options.reject_outliers || round >= options.max_rejection_rounds) break;
-    if (RejectOutliers(options, total_corners, &data, &result.rejected_views,
-                       &corners_rejected) == 0) {
-      break;
-    }
-  }
+  const ceres::Solver::Summary summary = SolveWithRejection(options, &data, &result);
   result.termination = Termination(summary);
   result.reference_board_id = targets.board(data.reference_board).id();
   if (!summary.IsSolutionUsable()) {
     result.message = "the adjustment failed: " + summary.message;
     return result;
   }
-
-  // Statistics.
-  const std::vector<bool> active_cameras = internal::ActiveCameras(data);
-  result.cameras.resize(n);
-  std::vector<double> ss(n, 0.0);
-  std::set<int> frames_used;
-  for (const RigView& v : data.views) {
-    RigCameraResult& cam = result.cameras[v.camera];
-    for (const RigCorner& c : v.corners) {
-      if (!v.used) break;
-      if (!c.used) {
-        ++cam.num_corners_rejected;
-        continue;
-      }
-      const Eigen::Vector2d r = data.Residual(v, c);
-      ss[v.camera] += r.squaredNorm();
-      result.chi2 += r.squaredNorm() / std::pow(data.CornerSigma(v, c), 2);
-      ++cam.num_corners;
-    }
-    if (v.used) {
-      ++cam.num_views;
-      frames_used.insert(v.frame);
-    }
-  }
-  double total_ss = 0.0;
-  for (int k = 0; k < n; ++k) {
-    RigCameraResult& cam = result.cameras[k];
-    cam.camera_name = observations[k].camera_name;
-    cam.camera = data.cameras[k];
-    cam.intrinsics_refined = data.refine_intrinsics[k];
-    cam.T_cam_cam0 = UnpackRigid3(data.T_cam_cam0[k].data());
-    cam.sigma_px = data.sigma_px[k];
-    cam.rms_px = cam.num_corners > 0 ? std::sqrt(ss[k] / cam.num_corners) : 0.0;
-    total_ss += ss[k];
-    result.num_corners_used += cam.num_corners;
-    result.num_corners_rejected += cam.num_corners_rejected;
-  }
-  result.rms_px = result.num_corners_used > 0 ? std::sqrt(total_ss / result.num_corners_used) : 0;
-  result.dof = 2 * result.num_corners_used - data.NumFreeParameters();
-  result.chi2_per_dof = result.dof > 0 ? result.chi2 / result.dof : 0.0;
-  for (int f : frames_used) result.used_frames.push_back(data.frame_ids[f]);
-  result.num_frames_used = static_cast<int>(frames_used.size());
-  for (size_t i = 0; i < data.poses.size(); ++i) {
-    int corners = 0;
-    for (const RigView& v : data.views) {
-      if (v.used && v.pose == static_cast<int>(i)) corners += v.NumUsedCorners();
-    }
-    if (corners == 0) continue;
-    result.frame_poses.push_back({data.frame_ids[data.pose_frame[i]],
-                                  targets.board(data.pose_board[i]).id(),
-                                  UnpackRigid3(data.poses[i].data()), corners});
-  }
-  if (data.topology == BoardTopology::kRigid) {
-    const std::vector<bool> active_boards = internal::ActiveBoards(data);
-    for (int pass = 0; pass < 2; ++pass) {
-      for (int b = 0; b < targets.NumBoards(); ++b) {
-        if ((pass == 0) != (b == data.reference_board)) continue;
-        if (b != data.reference_board && !active_boards[b]) continue;
-        RigBoardResult board;
-        board.board_id = targets.board(b).id();
-        board.T_ref_board = UnpackRigid3(data.T_ref_board[b].data());
-        result.boards.push_back(board);
-      }
-    }
-  }
-
+  CollectStatistics(observations, targets, data, &result);
   result.status = EstimationStatus::kOk;
-  std::string problems;
-  for (int k = 1; k < n; ++k) {
-    if (!active_cameras[k]) {
-      result.status = EstimationStatus::kUnobservable;
-      problems += "camera " + std::to_string(k) + " has no usable view; ";
-      result.cameras[k].observability.directions.push_back(
-          "unobservable: all of T_cam" + std::to_string(k) + "_cam0: the camera has no usable view");
-    }
-  }
-  if (options.compute_covariance) {
-    const internal::RigInformation info = internal::ComputeRigInformation(data);
-    if (!info.ok) {
-      result.status = EstimationStatus::kUnobservable;
-      problems += info.message + "; ";
-    }
-    const int m = static_cast<int>(info.info.rows());
-    for (int k = 1; k < n && m > 0; ++k) {
-      const int o = info.extrinsic_offset[k];
-      if (o < 0) continue;
-      // Marginal information of T_camk_cam0 (pseudo-inverse of the rest when singular).
-      std::vector<int> rest;
-      for (int i = 0; i < m; ++i) {
-        if (i < o || i >= o + 6) rest.push_back(i);
-      }
-      Eigen::MatrixXd mrr(rest.size(), rest.size()), mkr(6, rest.size());
-      for (size_t i = 0; i < rest.size(); ++i) {
-        for (size_t j = 0; j < rest.size(); ++j) mrr(i, j) = info.info(rest[i], rest[j]);
-        for (int j = 0; j < 6; ++j) mkr(j, i) = info.info(o + j, rest[i]);
-      }
-      Matrix6d fk = info.info.block<6, 6>(o, o);
-      if (!rest.empty()) {
-        fk -= mkr * Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(mrr).solve(
-                        Eigen::MatrixXd(mkr.transpose()));
-      }
-      RigCameraResult& cam = result.cameras[k];
-      cam.observability = internal::DiagnoseCamera(data, k, fk, options, &cam.view_sigma_rot,
-                                                   &cam.view_sigma_trans);
-      if (cam.observability.num_unobservable > 0) {
-        result.status = EstimationStatus::kUnobservable;
-        problems += "T_cam" + std::to_string(k) + "_cam0 has unobservable directions; ";
-      }
-    }
-    if (info.ok) {
-      result.extrinsics_cov = Eigen::MatrixXd::Zero(6 * (n - 1), 6 * (n - 1));
-      for (int a = 1; a < n; ++a) {
-        for (int b = 1; b < n; ++b) {
-          const int oa = info.extrinsic_offset[a], ob = info.extrinsic_offset[b];
-          if (oa < 0 || ob < 0) continue;
-          result.extrinsics_cov.block<6, 6>(6 * (a - 1), 6 * (b - 1)) = info.cov.block<6, 6>(oa, ob);
-        }
-        if (info.extrinsic_offset[a] >= 0) {
-          result.cameras[a].cov = info.cov.block<6, 6>(info.extrinsic_offset[a],
-                                                       info.extrinsic_offset[a]);
-        }
-      }
-      for (int k = 0; k < n; ++k) {
-        const int o = info.intrinsics_offset[k];
-        const int p = static_cast<int>(data.cameras[k].params.size());
-        if (o >= 0) result.cameras[k].intrinsics_cov = info.cov.block(o, o, p, p);
-      }
-      for (RigBoardResult& board : result.boards) {
-        for (int b = 0; b < targets.NumBoards(); ++b) {
-          const int o = info.board_offset[b];
-          if (targets.board(b).id() == board.board_id && o >= 0) {
-            board.cov = info.cov.block<6, 6>(o, o);
-          }
-        }
-      }
-    }
-  }
+  const std::string problems = AddObservabilityAndCovariance(options, targets, data, &result);
   if (result.status != EstimationStatus::kOk) {
     for (RigCameraResult& cam : result.cameras) {
       cam.cov.setConstant(std::numeric_limits<double>::quiet_NaN());
