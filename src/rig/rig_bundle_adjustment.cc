@@ -212,11 +212,14 @@ std::vector<bool> ExpandRefineFlags(const std::vector<bool>& flags, int num_came
   return flags;
 }
 
-// Views, initial single-view poses, reference board, pose blocks and initial values.
-std::string SetUp(const std::vector<Camera>& cameras,
-                  const std::vector<CameraObservations>& observations, const TargetSet& targets,
-                  const RigInitialGuess& initial, const RigBundleAdjustmentOptions& options,
-                  RigProblemData* data, std::vector<RigRejectedView>* rejected) {
+// The problem's cameras, flags, initial extrinsics and its frame table (frame ids in natural
+// order; returns the index of each id).
+std::map<std::string, int> InitializeProblem(const std::vector<Camera>& cameras,
+                                             const std::vector<CameraObservations>& observations,
+                                             const TargetSet& targets,
+                                             const RigInitialGuess& initial,
+                                             const RigBundleAdjustmentOptions& options,
+                                             RigProblemData* data) {
   const int n = static_cast<int>(cameras.size());
   data->num_cameras = n;
   data->topology = options.board_topology;
@@ -235,61 +238,71 @@ std::string SetUp(const std::vector<Camera>& cameras,
   data->frame_ids.assign(frame_set.begin(), frame_set.end());
   std::map<std::string, int> frame_index;
   for (size_t f = 0; f < data->frame_ids.size(); ++f) frame_index[data->frame_ids[f]] = f;
+  return frame_index;
+}
 
-  for (int k = 0; k < n; ++k) {
-    CameraBoardPoses computed;
-    if (initial.board_poses.empty()) {
-      computed = EstimateBoardPoses(cameras[k], observations[k], options.pose_options);
-    }
-    const CameraBoardPoses& poses = initial.board_poses.empty() ? computed : *initial.board_poses[k];
-    std::vector<double> rms;
-    for (const FrameObservations& f : observations[k].frames) {
-      for (const BoardObservation& b : f.result.boards) {
-        RigRejectedView reject{k, f.frame_id, b.board_id, "", 0.0};
-        int board_index = -1;
-        for (int i = 0; i < targets.NumBoards(); ++i) {
-          if (targets.board(i).id() == b.board_id) board_index = i;
-        }
-        if (board_index < 0) {
-          reject.reason = "board id not in the target set";
-          rejected->push_back(reject);
-          continue;
-        }
-        if (b.NumCorners() < options.min_corners_per_view) {
-          reject.reason = "too few corners (" + std::to_string(b.NumCorners()) + " < " +
-                          std::to_string(options.min_corners_per_view) + ")";
-          rejected->push_back(reject);
-          continue;
-        }
-        const BoardPose* pose = poses.Find(f.frame_id, b.board_id);
-        if (pose == nullptr || !pose->HasPose() || pose->quality == BoardPoseQuality::kFlipped) {
-          reject.reason = std::string("initial pose: ") +
-                          (pose ? BoardPoseQualityName(pose->quality) : "missing");
-          rejected->push_back(reject);
-          continue;
-        }
-        RigView view;
-        view.camera = k;
-        view.frame = frame_index[f.frame_id];
-        view.board = board_index;
-        view.T_cam_board_pnp = pose->T_cam_board;
-        for (const CornerObservation& c : b.corners) {
-          view.corners.push_back({c.pixel, c.point_in_board, c.sigma_px, true});
-        }
-        data->views.push_back(view);
-        rms.push_back(pose->rms_px);
-      }
-    }
-    double mean_square = 0.0;
-    for (double r : rms) mean_square += r * r;
-    data->sigma_px.push_back(rms.empty() ? options.fixed_sigma_px
-                                         : std::sqrt(mean_square / rms.size()));
-    if (options.noise_model == PixelNoiseModel::kFixed) data->sigma_px[k] = options.fixed_sigma_px;
-    data->sigma_px[k] = std::max({data->sigma_px[k], options.min_residual_sigma_px, 1e-6});
+// Camera k's usable views (a known board, enough corners, a usable initial pose; the others
+// go to `rejected` with the reason) and its initial pixel sigma.
+void AddCameraViews(int k, const Camera& camera, const CameraObservations& observations,
+                    const TargetSet& targets, const RigInitialGuess& initial,
+                    const RigBundleAdjustmentOptions& options,
+                    const std::map<std::string, int>& frame_index, RigProblemData* data,
+                    std::vector<RigRejectedView>* rejected) {
+  CameraBoardPoses computed;
+  if (initial.board_poses.empty()) {
+    computed = EstimateBoardPoses(camera, observations, options.pose_options);
   }
-  if (data->views.empty()) return "no usable view (every view was rejected)";
+  const CameraBoardPoses& poses = initial.board_poses.empty() ? computed : *initial.board_poses[k];
+  std::vector<double> rms;
+  for (const FrameObservations& f : observations.frames) {
+    for (const BoardObservation& b : f.result.boards) {
+      RigRejectedView reject{k, f.frame_id, b.board_id, "", 0.0};
+      int board_index = -1;
+      for (int i = 0; i < targets.NumBoards(); ++i) {
+        if (targets.board(i).id() == b.board_id) board_index = i;
+      }
+      if (board_index < 0) {
+        reject.reason = "board id not in the target set";
+        rejected->push_back(reject);
+        continue;
+      }
+      if (b.NumCorners() < options.min_corners_per_view) {
+        reject.reason = "too few corners (" + std::to_string(b.NumCorners()) + " < " +
+                        std::to_string(options.min_corners_per_view) + ")";
+        rejected->push_back(reject);
+        continue;
+      }
+      const BoardPose* pose = poses.Find(f.frame_id, b.board_id);
+      if (pose == nullptr || !pose->HasPose() || pose->quality == BoardPoseQuality::kFlipped) {
+        reject.reason = std::string("initial pose: ") +
+                        (pose ? BoardPoseQualityName(pose->quality) : "missing");
+        rejected->push_back(reject);
+        continue;
+      }
+      RigView view;
+      view.camera = k;
+      view.frame = frame_index.at(f.frame_id);
+      view.board = board_index;
+      view.T_cam_board_pnp = pose->T_cam_board;
+      for (const CornerObservation& c : b.corners) {
+        view.corners.push_back({c.pixel, c.point_in_board, c.sigma_px, true});
+      }
+      data->views.push_back(view);
+      rms.push_back(pose->rms_px);
+    }
+  }
+  double mean_square = 0.0;
+  for (double r : rms) mean_square += r * r;
+  data->sigma_px.push_back(rms.empty() ? options.fixed_sigma_px
+                                       : std::sqrt(mean_square / rms.size()));
+  if (options.noise_model == PixelNoiseModel::kFixed) data->sigma_px[k] = options.fixed_sigma_px;
+  data->sigma_px[k] = std::max({data->sigma_px[k], options.min_residual_sigma_px, 1e-6});
+}
 
-  // Reference board.
+// The reference board (the one cam0 sees most, else the most seen, unless the options name
+// one) and, for rigid boards, the others' initial transforms. An error message, or "".
+std::string ChooseReferenceBoard(const TargetSet& targets, const RigInitialGuess& initial,
+                                 const RigBundleAdjustmentOptions& options, RigProblemData* data) {
   const int num_boards = targets.NumBoards();
   std::vector<int> corners_per_board(num_boards, 0), cam0_corners(num_boards, 0);
   for (const RigView& v : data->views) {
@@ -323,8 +336,13 @@ std::string SetUp(const std::vector<Camera>& cameras,
              "(directly or through other boards): their board-to-board transform is unknown";
     }
   }
+  return "";
+}
 
-  // Pose blocks and their initial values.
+// One pose block per frame (rigid boards) or per frame and board (independent boards), each
+// started from the caller's T_cam0_board when given, else from its best-covered view.
+void InitializePoses(const TargetSet& targets, const RigInitialGuess& initial,
+                     RigProblemData* data) {
   std::map<std::pair<int, int>, int> pose_of;
   for (RigView& v : data->views) {
     const int group = data->topology == BoardTopology::kRigid ? data->reference_board : v.board;
@@ -347,7 +365,7 @@ std::string SetUp(const std::vector<Camera>& cameras,
       best_corners = v.NumUsedCorners();
     }
     Rigid3 T_cam0_board = board_poses.at(best);
-    for (int b = 0; b < num_boards; ++b) {
+    for (int b = 0; b < targets.NumBoards(); ++b) {
       auto it = initial.T_cam0_board.find({data->frame_ids[f], targets.board(b).id()});
       if (it == initial.T_cam0_board.end() || board_poses.count(b) == 0) continue;
       if (data->topology == BoardTopology::kIndependent && b != data->pose_board[i]) continue;
@@ -361,6 +379,23 @@ std::string SetUp(const std::vector<Camera>& cameras,
     }
     data->poses[i] = PackRigid3(T_cam0_ref);
   }
+}
+
+// Views, initial single-view poses, reference board, pose blocks and initial values.
+std::string SetUp(const std::vector<Camera>& cameras,
+                  const std::vector<CameraObservations>& observations, const TargetSet& targets,
+                  const RigInitialGuess& initial, const RigBundleAdjustmentOptions& options,
+                  RigProblemData* data, std::vector<RigRejectedView>* rejected) {
+  const std::map<std::string, int> frame_index =
+      InitializeProblem(cameras, observations, targets, initial, options, data);
+  for (int k = 0; k < static_cast<int>(cameras.size()); ++k) {
+    AddCameraViews(k, cameras[k], observations[k], targets, initial, options, frame_index, data,
+                   rejected);
+  }
+  if (data->views.empty()) return "no usable view (every view was rejected)";
+  const std::string problem = ChooseReferenceBoard(targets, initial, options, data);
+  if (!problem.empty()) return problem;
+  InitializePoses(targets, initial, data);
   return "";
 }
 
