@@ -74,87 +74,100 @@ double RmsOverExpected(const CameraObservations& observations, const CameraBoard
   return expected > 0.0 ? poses.RmsPx() / expected : 0.0;
 }
 
-IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixXd& cov,
-                                      const CameraObservations& observations,
-                                      const CameraBoardPoses& poses) {
-  IntrinsicsAssessment a;
-  const double w = camera.width, h = camera.height;
-  bool unobservable = false, weak = false;
-  bool want_tilt = false, want_coverage = false, want_views = false;
+namespace {
 
-  // Covariance: relative sigmas of fx, fy, cx, cy.
+// What the checks of AssessIntrinsics found, beyond the reasons they write.
+struct IntrinsicsVerdict {
+  bool unobservable = false, weak = false;
+  bool want_tilt = false, want_coverage = false, want_views = false;  // what advice to give
+};
+
+// The covariance: relative sigmas of fx, fy, cx, cy against their limits.
+void CheckIntrinsicsCovariance(const Camera& camera, const Eigen::MatrixXd& cov,
+                               IntrinsicsAssessment* a, IntrinsicsVerdict* v) {
+  const double w = camera.width, h = camera.height;
   const bool have_cov = cov.rows() >= 4 && cov.cols() == cov.rows() && cov.allFinite();
   if (have_cov) {
-    a.rel_sigma_fx = std::sqrt(std::max(cov(0, 0), 0.0)) / std::abs(camera.fx());
-    a.rel_sigma_fy = std::sqrt(std::max(cov(1, 1), 0.0)) / std::abs(camera.fy());
-    a.rel_sigma_cx = std::sqrt(std::max(cov(2, 2), 0.0)) / w;
-    a.rel_sigma_cy = std::sqrt(std::max(cov(3, 3), 0.0)) / h;
-    const double rel[4] = {a.rel_sigma_fx, a.rel_sigma_fy, a.rel_sigma_cx, a.rel_sigma_cy};
+    a->rel_sigma_fx = std::sqrt(std::max(cov(0, 0), 0.0)) / std::abs(camera.fx());
+    a->rel_sigma_fy = std::sqrt(std::max(cov(1, 1), 0.0)) / std::abs(camera.fy());
+    a->rel_sigma_cx = std::sqrt(std::max(cov(2, 2), 0.0)) / w;
+    a->rel_sigma_cy = std::sqrt(std::max(cov(3, 3), 0.0)) / h;
+    const double rel[4] = {a->rel_sigma_fx, a->rel_sigma_fy, a->rel_sigma_cx, a->rel_sigma_cy};
     const char* names[4] = {"fx", "fy", "cx", "cy"};
     for (int i = 0; i < 4; ++i) {
       const bool focal = i < 2;
       const double bad = focal ? kUnobservableRelSigmaF : kUnobservableRelSigmaC;
       const double poor = focal ? kWeakRelSigmaF : kWeakRelSigmaC;
       if (!(rel[i] <= poor)) {
-        AddUnique(&a.weak_parameters, names[i]);
+        AddUnique(&a->weak_parameters, names[i]);
         const bool is_bad = !(rel[i] <= bad);
-        (is_bad ? unobservable : weak) = true;
+        (is_bad ? v->unobservable : v->weak) = true;
         char buf[128];
         std::snprintf(buf, sizeof(buf),
                       focal ? "sigma of %s is %.2g%% of its value (limit %.0f%%)"
                             : "sigma of %s is %.2g%% of the image size (limit %.0f%%)",
                       names[i], 100.0 * rel[i], 100.0 * (is_bad ? bad : poor));
-        a.reasons.push_back(buf);
-        want_views = true;
+        a->reasons.push_back(buf);
+        v->want_views = true;
       }
     }
   } else {
-    a.rel_sigma_fx = a.rel_sigma_fy = a.rel_sigma_cx = a.rel_sigma_cy =
+    a->rel_sigma_fx = a->rel_sigma_fy = a->rel_sigma_cx = a->rel_sigma_cy =
         std::numeric_limits<double>::quiet_NaN();
-    unobservable = true;
-    a.weak_parameters = {"fx", "fy", "cx", "cy"};
-    a.reasons.push_back("the intrinsics' covariance is singular or unavailable: some "
-                        "parameter is not determined by the views");
-    want_views = want_tilt = true;
+    v->unobservable = true;
+    a->weak_parameters = {"fx", "fy", "cx", "cy"};
+    a->reasons.push_back(
+        "the intrinsics' covariance is singular or unavailable: some "
+        "parameter is not determined by the views");
+    v->want_views = v->want_tilt = true;
   }
+}
 
-  // Plausibility of the values.
+// Plausibility of the values: principal point, focal lengths, pixel aspect.
+void CheckIntrinsicsValues(const Camera& camera, IntrinsicsAssessment* a, IntrinsicsVerdict* v) {
+  const double w = camera.width, h = camera.height;
   if (!(camera.cx() >= 0.0 && camera.cx() <= w && camera.cy() >= 0.0 && camera.cy() <= h)) {
-    unobservable = true;
-    AddUnique(&a.weak_parameters, "cx");
-    AddUnique(&a.weak_parameters, "cy");
-    a.reasons.push_back(Fmt("the principal point (%.1f, %.1f) lies outside the image", camera.cx(),
-                            camera.cy()));
-    want_tilt = true;
+    v->unobservable = true;
+    AddUnique(&a->weak_parameters, "cx");
+    AddUnique(&a->weak_parameters, "cy");
+    a->reasons.push_back(
+        Fmt("the principal point (%.1f, %.1f) lies outside the image", camera.cx(), camera.cy()));
+    v->want_tilt = true;
   }
   const double size = std::max(w, h);
   for (int i = 0; i < 2; ++i) {
     const double f = i == 0 ? camera.fx() : camera.fy();
     if (!(f > 0.1 * size && f < 100.0 * size)) {
-      unobservable = true;
-      AddUnique(&a.weak_parameters, i == 0 ? "fx" : "fy");
-      a.reasons.push_back(Fmt(i == 0 ? "fx = %.1f px is implausible for a %.0f px wide image"
-                                     : "fy = %.1f px is implausible for a %.0f px wide image",
-                              f, size));
-      want_tilt = true;
+      v->unobservable = true;
+      AddUnique(&a->weak_parameters, i == 0 ? "fx" : "fy");
+      a->reasons.push_back(Fmt(i == 0 ? "fx = %.1f px is implausible for a %.0f px wide image"
+                                      : "fy = %.1f px is implausible for a %.0f px wide image",
+                               f, size));
+      v->want_tilt = true;
     }
   }
   const double aspect = camera.fx() / camera.fy();
   if (std::isfinite(aspect) && (aspect < 1.0 / 1.5 || aspect > 1.5)) {
-    unobservable = true;
-    AddUnique(&a.weak_parameters, "fx");
-    AddUnique(&a.weak_parameters, "fy");
-    a.reasons.push_back(Fmt("fx / fy = %.3f: pixels that far from square are implausible", aspect));
-    want_tilt = true;
+    v->unobservable = true;
+    AddUnique(&a->weak_parameters, "fx");
+    AddUnique(&a->weak_parameters, "fy");
+    a->reasons.push_back(
+        Fmt("fx / fy = %.3f: pixels that far from square are implausible", aspect));
+    v->want_tilt = true;
   } else if (std::isfinite(aspect) && std::abs(aspect - 1.0) > 0.1 &&
-             !(a.rel_sigma_fx < 0.002 && a.rel_sigma_fy < 0.002)) {
-    weak = true;
-    a.reasons.push_back(Fmt("fx / fy = %.3f is far from 1 and the data do not pin it down",
-                            aspect));
-    want_tilt = true;
+             !(a->rel_sigma_fx < 0.002 && a->rel_sigma_fy < 0.002)) {
+    v->weak = true;
+    a->reasons.push_back(
+        Fmt("fx / fy = %.3f is far from 1 and the data do not pin it down", aspect));
+    v->want_tilt = true;
   }
+}
 
-  // Geometry of the views: board tilts about the image axes, and image coverage.
+// Geometry of the views: board tilts about the image axes, and image coverage.
+void CheckViewGeometry(const Camera& camera, const CameraObservations& observations,
+                       const CameraBoardPoses& poses, IntrinsicsAssessment* a,
+                       IntrinsicsVerdict* v) {
+  const double w = camera.width, h = camera.height;
   double min_tx = 1e9, max_tx = -1e9, min_ty = 1e9, max_ty = -1e9;
   std::vector<bool> cell(kCoverageCols * kCoverageRows, false);
   int used = 0;
@@ -176,73 +189,101 @@ IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixX
     }
   }
   if (used > 0) {
-    a.tilt_range_x_deg = max_tx - min_tx;
-    a.tilt_range_y_deg = max_ty - min_ty;
+    a->tilt_range_x_deg = max_tx - min_tx;
+    a->tilt_range_y_deg = max_ty - min_ty;
   }
-  a.coverage = static_cast<double>(std::count(cell.begin(), cell.end(), true)) / cell.size();
-  const double lo = std::min(a.tilt_range_x_deg, a.tilt_range_y_deg);
-  const double hi = std::max(a.tilt_range_x_deg, a.tilt_range_y_deg);
+  a->coverage = static_cast<double>(std::count(cell.begin(), cell.end(), true)) / cell.size();
+  const double lo = std::min(a->tilt_range_x_deg, a->tilt_range_y_deg);
+  const double hi = std::max(a->tilt_range_x_deg, a->tilt_range_y_deg);
   if (used == 0) {
     // No board pose to measure tilts from: saying "one orientation" would misdiagnose it.
-    unobservable = true;
-    for (const char* p : {"fx", "fy", "cx", "cy"}) AddUnique(&a.weak_parameters, p);
-    a.reasons.push_back(Fmt("no view gave a usable board pose with these intrinsics (fx = %.1f "
-                            "px): the closed-form start failed, or the views are degenerate "
-                            "(corners nearly on one line, such as glimpses of one tag row at "
-                            "the image edge)",
-                            camera.fx()));
-    want_views = true;
+    v->unobservable = true;
+    for (const char* p : {"fx", "fy", "cx", "cy"}) AddUnique(&a->weak_parameters, p);
+    a->reasons.push_back(
+        Fmt("no view gave a usable board pose with these intrinsics (fx = %.1f "
+            "px): the closed-form start failed, or the views are degenerate "
+            "(corners nearly on one line, such as glimpses of one tag row at "
+            "the image edge)",
+            camera.fx()));
+    v->want_views = true;
   } else if (hi < kOneOrientationDeg) {
-    unobservable = true;
-    for (const char* p : {"fx", "fy", "cx", "cy"}) AddUnique(&a.weak_parameters, p);
-    a.reasons.push_back(Fmt("the board is seen under one orientation only (tilt ranges %.1f "
-                            "and %.1f deg about the image x and y axes): focal length and "
-                            "distance cannot be told apart",
-                            a.tilt_range_x_deg, a.tilt_range_y_deg));
-    want_tilt = true;
+    v->unobservable = true;
+    for (const char* p : {"fx", "fy", "cx", "cy"}) AddUnique(&a->weak_parameters, p);
+    a->reasons.push_back(
+        Fmt("the board is seen under one orientation only (tilt ranges %.1f "
+            "and %.1f deg about the image x and y axes): focal length and "
+            "distance cannot be told apart",
+            a->tilt_range_x_deg, a->tilt_range_y_deg));
+    v->want_tilt = true;
   } else if (lo < kWeakTiltRangeDeg) {
-    weak = true;
-    a.reasons.push_back(Fmt("board tilts span %.1f deg about the image x axis and %.1f deg "
-                            "about the y axis: one axis is poorly varied",
-                            a.tilt_range_x_deg, a.tilt_range_y_deg));
-    want_tilt = true;
+    v->weak = true;
+    a->reasons.push_back(
+        Fmt("board tilts span %.1f deg about the image x axis and %.1f deg "
+            "about the y axis: one axis is poorly varied",
+            a->tilt_range_x_deg, a->tilt_range_y_deg));
+    v->want_tilt = true;
   }
-  if (used > 0 && a.coverage < kWeakCoverage) {  // coverage of no pose says nothing
-    weak = true;
-    a.reasons.push_back(Fmt("the corners cover %.0f%% of the image (8 x 6 cells): distortion "
-                            "is extrapolated elsewhere",
-                            100.0 * a.coverage));
-    want_coverage = true;
-    AddUnique(&a.weak_parameters, "distortion");
+  if (used > 0 && a->coverage < kWeakCoverage) {  // coverage of no pose says nothing
+    v->weak = true;
+    a->reasons.push_back(
+        Fmt("the corners cover %.0f%% of the image (8 x 6 cells): distortion "
+            "is extrapolated elsewhere",
+            100.0 * a->coverage));
+    v->want_coverage = true;
+    AddUnique(&a->weak_parameters, "distortion");
   }
-  a.rms_over_expected = RmsOverExpected(observations, poses);
-  if (a.rms_over_expected > kWeakRmsOverExpected) {
-    weak = true;
-    a.reasons.push_back(Fmt("reprojection RMS %.3f px is %.1f x what the detector's corner "
-                            "sigma predicts: the camera model does not fit (wrong lens model, "
-                            "a bent board or mis-detected corners)",
-                            poses.RmsPx(), a.rms_over_expected));
-  }
+}
 
-  a.status = unobservable ? IntrinsicsStatus::kUnobservable
-             : weak       ? IntrinsicsStatus::kWeak
-                          : IntrinsicsStatus::kOk;
-  std::string advice;
-  if (want_tilt) {
-    advice = "tilt the board by 30 degrees or more about two axes (left-right and up-down) "
-             "across the views";
+// Residuals against what the detector's corner sigmas predict.
+void CheckResiduals(const CameraObservations& observations, const CameraBoardPoses& poses,
+                    IntrinsicsAssessment* a, IntrinsicsVerdict* v) {
+  a->rms_over_expected = RmsOverExpected(observations, poses);
+  if (a->rms_over_expected > kWeakRmsOverExpected) {
+    v->weak = true;
+    a->reasons.push_back(
+        Fmt("reprojection RMS %.3f px is %.1f x what the detector's corner "
+            "sigma predicts: the camera model does not fit (wrong lens model, "
+            "a bent board or mis-detected corners)",
+            poses.RmsPx(), a->rms_over_expected));
   }
-  if (want_coverage) {
+}
+
+// One sentence of advice from what the checks want, e.g. "Tilt the board ...; cover ...".
+std::string IntrinsicsAdvice(const IntrinsicsVerdict& v) {
+  std::string advice;
+  if (v.want_tilt) {
+    advice =
+        "tilt the board by 30 degrees or more about two axes (left-right and up-down) "
+        "across the views";
+  }
+  if (v.want_coverage) {
     advice += std::string(advice.empty() ? "" : "; ") + "cover the image corners and edges";
   }
-  if (want_views && !want_tilt) {
-    advice += std::string(advice.empty() ? "" : "; ") +
-              "add views at varied tilts and distances";
+  if (v.want_views && !v.want_tilt) {
+    advice += std::string(advice.empty() ? "" : "; ") + "add views at varied tilts and distances";
   }
   if (!advice.empty()) {
     advice[0] = static_cast<char>(std::toupper(advice[0]));
-    a.advice = advice + ".";
+    return advice + ".";
   }
+  return "";
+}
+
+}  // namespace
+
+IntrinsicsAssessment AssessIntrinsics(const Camera& camera, const Eigen::MatrixXd& cov,
+                                      const CameraObservations& observations,
+                                      const CameraBoardPoses& poses) {
+  IntrinsicsAssessment a;
+  IntrinsicsVerdict v;
+  CheckIntrinsicsCovariance(camera, cov, &a, &v);
+  CheckIntrinsicsValues(camera, &a, &v);
+  CheckViewGeometry(camera, observations, poses, &a, &v);
+  CheckResiduals(observations, poses, &a, &v);
+  a.status = v.unobservable ? IntrinsicsStatus::kUnobservable
+             : v.weak       ? IntrinsicsStatus::kWeak
+                            : IntrinsicsStatus::kOk;
+  a.advice = IntrinsicsAdvice(v);
   return a;
 }
 
