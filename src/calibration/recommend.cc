@@ -30,73 +30,84 @@ struct Candidate {
   bool weak;
 };
 
-}  // namespace
+// A usable model's case for being recommended: its translation sigma, inflated by its chi2
+// when that exceeds the threshold, and whether it has a weak direction.
+Candidate MakeCandidate(const CalibrateOptions& options, const ModelReport& m) {
+  const EstimationResult& e = m.estimate;
+  const double sigma_t = std::sqrt(TranslationCovariance(e.T_a_b, e.cov).trace());
+  const double chi2 = e.chi2_per_dof;
+  const double inflation =
+      (std::isfinite(chi2) && chi2 > options.chi2_inflation_threshold) ? std::sqrt(chi2) : 1.0;
+  return {m.model, sigma_t, inflation, e.observability.num_weak > 0};
+}
 
-void Recommend(const CalibrateOptions& options, PairReport* pair) {
-  std::vector<Candidate> candidates;
-  for (ModelReport& m : pair->models) {
-    if (m.status != ModelStatus::kOk) continue;
-    const EstimationResult& e = m.estimate;
-    const double sigma_t = std::sqrt(TranslationCovariance(e.T_a_b, e.cov).trace());
-    const double chi2 = e.chi2_per_dof;
-    const double inflation =
-        (std::isfinite(chi2) && chi2 > options.chi2_inflation_threshold) ? std::sqrt(chi2) : 1.0;
-    candidates.push_back({m.model, sigma_t, inflation, e.observability.num_weak > 0});
-    if (m.consistency.noise_underestimated) {
-      char buf[400];
-      std::snprintf(buf, sizeof(buf),
-                    "Model %c: chi2/dof %.3g fails the chi-square test at level %g, within the "
-                    "variance factor %.0f that unmodelled per-view errors (lens model, board "
-                    "flatness, timing jitter) explain: the estimate is kept, but its sigmas are "
-                    "likely %.1fx too small.",
-                    m.model, m.consistency.chi2 / m.consistency.dof, m.consistency.alpha,
-                    m.consistency.max_variance_factor,
-                    std::sqrt(m.consistency.chi2 / m.consistency.dof));
-      pair->notes.push_back(buf);
-    }
-    // Table I beside the estimator.
-    const double pred = m.prediction.sigma_xi_norm, est = e.sigma_xi_norm;
-    if (std::isfinite(pred) && std::isfinite(est) && pred > 0 && est > 0) {
-      const double ratio = pred / est;
-      if (ratio > options.prediction_disagreement_factor ||
-          ratio < 1.0 / options.prediction_disagreement_factor) {
-        char buf[512];
-        std::snprintf(buf, sizeof(buf),
-                      "Model %c: Table I (%s) predicts sigma|xi| = %s, the estimator's "
-                      "covariance gives %s (ratio %.2f). Table I is a first-order, "
-                      "correlation-free analysis%s; the estimator's covariance uses every "
-                      "measurement's full 6x6 covariance.",
-                      m.model, m.prediction.equation.c_str(), Mm(pred).c_str(),
-                      Mm(est).c_str(), ratio,
-                      m.model == 'A'   ? " that also drops the direction noise of the translations"
-                      : m.model == 'C' ? " whose triangle geometry assumes rotation axes "
-                                         "perpendicular to xi"
-                                       : " that also assumes Sigma_psi = Sigma_theta / 4");
-        pair->notes.push_back(buf);
-      }
-    }
+// The pair's notes on a usable model: sigmas kept although the chi-square test failed within
+// the variance factor, and Table I far from the estimator's covariance.
+void AddModelNotes(const CalibrateOptions& options, const ModelReport& m, PairReport* pair) {
+  const EstimationResult& e = m.estimate;
+  if (m.consistency.noise_underestimated) {
+    char buf[400];
+    std::snprintf(buf, sizeof(buf),
+                  "Model %c: chi2/dof %.3g fails the chi-square test at level %g, within the "
+                  "variance factor %.0f that unmodelled per-view errors (lens model, board "
+                  "flatness, timing jitter) explain: the estimate is kept, but its sigmas are "
+                  "likely %.1fx too small.",
+                  m.model, m.consistency.chi2 / m.consistency.dof, m.consistency.alpha,
+                  m.consistency.max_variance_factor,
+                  std::sqrt(m.consistency.chi2 / m.consistency.dof));
+    pair->notes.push_back(buf);
   }
+  // Table I beside the estimator.
+  const double pred = m.prediction.sigma_xi_norm, est = e.sigma_xi_norm;
+  if (!(std::isfinite(pred) && std::isfinite(est) && pred > 0 && est > 0)) return;
+  const double ratio = pred / est;
+  if (ratio > options.prediction_disagreement_factor ||
+      ratio < 1.0 / options.prediction_disagreement_factor) {
+    char buf[512];
+    std::snprintf(buf, sizeof(buf),
+                  "Model %c: Table I (%s) predicts sigma|xi| = %s, the estimator's "
+                  "covariance gives %s (ratio %.2f). Table I is a first-order, "
+                  "correlation-free analysis%s; the estimator's covariance uses every "
+                  "measurement's full 6x6 covariance.",
+                  m.model, m.prediction.equation.c_str(), Mm(pred).c_str(), Mm(est).c_str(),
+                  ratio,
+                  m.model == 'A'   ? " that also drops the direction noise of the translations"
+                  : m.model == 'C' ? " whose triangle geometry assumes rotation axes "
+                                     "perpendicular to xi"
+                                   : " that also assumes Sigma_psi = Sigma_theta / 4");
+    pair->notes.push_back(buf);
+  }
+}
+
+// "A 0.027 mm, B 0.019 mm (inflated by chi2), ..." of the candidates.
+std::string CandidateFigures(const std::vector<Candidate>& candidates) {
   std::string figures;
   for (const Candidate& c : candidates) {
     figures += (figures.empty() ? "" : ", ") + std::string(1, c.model) + " " +
                Mm(c.sigma_t * c.inflation) + (c.inflation > 1.0 ? " (inflated by chi2)" : "") +
                (c.weak ? " (weak direction)" : "");
   }
-  if (options.model != 0) {
-    const ModelReport* m = pair->Model(options.model);
-    if (m != nullptr && m->status == ModelStatus::kOk) {
-      pair->recommended = options.model;
-      pair->recommendation = std::string("Model ") + options.model + " was requested (--model).";
-    } else {
-      pair->recommendation = std::string("Model ") + options.model +
-                             " was requested (--model) but is " +
-                             (m ? ModelStatusName(m->status) : "not available") +
-                             (m && !m->reason.empty() ? ": " + m->reason : "");
-    }
-    if (!figures.empty()) pair->recommendation += " Translation sigmas: " + figures + ".";
-    return;
+  return figures;
+}
+
+// The model --model asked for, when it is usable; otherwise why not.
+void RecommendRequested(const CalibrateOptions& options, const std::string& figures,
+                        PairReport* pair) {
+  const ModelReport* m = pair->Model(options.model);
+  if (m != nullptr && m->status == ModelStatus::kOk) {
+    pair->recommended = options.model;
+    pair->recommendation = std::string("Model ") + options.model + " was requested (--model).";
+  } else {
+    pair->recommendation = std::string("Model ") + options.model +
+                           " was requested (--model) but is " +
+                           (m ? ModelStatusName(m->status) : "not available") +
+                           (m && !m->reason.empty() ? ": " + m->reason : "");
   }
-  // Prefer trustworthy candidates (no weak direction), then the lowest sigma.
+  if (!figures.empty()) pair->recommendation += " Translation sigmas: " + figures + ".";
+}
+
+// Trustworthy candidates (no weak direction) first, then the lowest sigma; null if none.
+const Candidate* BestCandidate(const std::vector<Candidate>& candidates) {
   const Candidate* best = nullptr;
   for (const Candidate& c : candidates) {
     if (best == nullptr || (best->weak && !c.weak) ||
@@ -104,33 +115,54 @@ void Recommend(const CalibrateOptions& options, PairReport* pair) {
       best = &c;
     }
   }
-  if (best == nullptr) {
-    pair->recommendation = "no model is usable with this data; see each model's diagnosis.";
-    return;
+  return best;
+}
+
+// The paper's rule of thumb as context for the chosen model.
+std::string RuleOfThumb(char model, const PairReport& pair) {
+  if (model == 'A') {
+    return " This agrees with the paper's rule of thumb: Model A wherever a common board is seen.";
   }
-  pair->recommended = best->model;
-  std::string text =
-      std::string("lowest translation sigma among the usable models (s_t = sqrt(trace Cov(t)), "
-                  "the total of the three sigma_trans, not the table's s|t|, the sigma of the "
-                  "length |t|: ") +
-      figures + ").";
-  const ModelReport* c = pair->Model('C');
-  const double median_theta_deg =
-      c && !c->theta.empty() ? Median(c->theta) * 180.0 / M_PI : 0.0;
-  if (best->model == 'A') {
-    text += " This agrees with the paper's rule of thumb: Model A wherever a common board is seen.";
-  } else if (best->model == 'C') {
+  if (model == 'C') {
+    const ModelReport* c = pair.Model('C');
+    const double median_theta_deg =
+        c && !c->theta.empty() ? Median(c->theta) * 180.0 / M_PI : 0.0;
     char buf[200];
     std::snprintf(buf, sizeof(buf),
                   " The paper expects Model C to beat Model A only for rotations above ~60 deg; "
                   "the median rotation of these motions is %.0f deg.",
                   median_theta_deg);
-    text += buf;
-  } else {
-    text += " The paper advises against Model B where A or C can be used; here neither gave a "
-            "usable estimate with a lower sigma.";
+    return buf;
   }
-  pair->recommendation = text;
+  return " The paper advises against Model B where A or C can be used; here neither gave a "
+         "usable estimate with a lower sigma.";
+}
+
+}  // namespace
+
+void Recommend(const CalibrateOptions& options, PairReport* pair) {
+  std::vector<Candidate> candidates;
+  for (ModelReport& m : pair->models) {
+    if (m.status != ModelStatus::kOk) continue;
+    candidates.push_back(MakeCandidate(options, m));
+    AddModelNotes(options, m, pair);
+  }
+  const std::string figures = CandidateFigures(candidates);
+  if (options.model != 0) {
+    RecommendRequested(options, figures, pair);
+    return;
+  }
+  const Candidate* best = BestCandidate(candidates);
+  if (best == nullptr) {
+    pair->recommendation = "no model is usable with this data; see each model's diagnosis.";
+    return;
+  }
+  pair->recommended = best->model;
+  pair->recommendation =
+      std::string("lowest translation sigma among the usable models (s_t = sqrt(trace Cov(t)), "
+                  "the total of the three sigma_trans, not the table's s|t|, the sigma of the "
+                  "length |t|: ") +
+      figures + ")." + RuleOfThumb(best->model, *pair);
 }
 
 }  // namespace rigcal::internal
