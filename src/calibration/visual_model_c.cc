@@ -62,6 +62,60 @@ std::string VoAdvice(const VisualOdometryResult& vo) {
   }
 }
 
+// The metric camera's poses of its best board in the frames the visual odometry localised.
+CameraBoardPoses LocalisedBoardPoses(const CameraBoardPoses& metric,
+                                     const VisualOdometryResult& vo, int* board) {
+  std::map<std::string, int> localised;
+  for (size_t i = 0; i < vo.frame_ids.size(); ++i) {
+    if (vo.localised[i]) localised[vo.frame_ids[i]] = static_cast<int>(i);
+  }
+  *board = BestBoard(metric, localised);
+  CameraBoardPoses common;
+  common.camera_name = metric.camera_name;
+  for (const BoardPose& p : metric.poses) {
+    if (p.board_id == *board && p.IsUsable() && localised.count(p.frame_id)) {
+      common.poses.push_back(p);
+    }
+  }
+  return common;
+}
+
+// Takes the scaled estimate into the pair's report as T_a_b (inverted when the visual
+// camera is a), with the VO scale in the message.
+void AdoptScaledEstimate(const ScaledEstimationResult& r, bool vo_is_a,
+                         const std::string& metric_name, const std::string& vo_name,
+                         ModelReport* m) {
+  if (r.IsUsable()) {
+    m->scale = r.scale;
+    m->sigma_scale = r.sigma_scale;
+  }
+  EstimationResult e = r.result;
+  e.message += ". Scale of " + vo_name + "'s visual odometry: " +
+               (r.IsUsable() ? std::to_string(r.scale) + " m per VO unit (sigma " +
+                                   std::to_string(r.sigma_scale) + ")"
+                             : std::string("not determined"));
+  if (vo_is_a) {
+    // The estimator's T_m_v is T_b_a; the pair wants T_a_b.
+    if (e.IsUsable()) e.cov = InverseCovariance(e.T_a_b, e.cov);
+    e.T_a_b = e.T_a_b.Inverse();
+    e.T_a_b_closed_form = e.T_a_b_closed_form.Inverse();
+    e.message += " (estimated as T_" + metric_name + "_" + vo_name + ", inverted)";
+  }
+  SetEstimate(std::move(e), m);
+}
+
+// Table I on the VO camera's motions brought to metres by the estimated scale.
+TableIPrediction PredictScaledModelC(std::vector<MotionPair> motions, double scale,
+                                     const Rigid3& T_m_v) {
+  for (MotionPair& mp : motions) {
+    mp.b.pose.translation *= scale;
+    mp.b.cov.block<3, 3>(3, 3) *= scale * scale;
+    mp.b.cov.block<3, 3>(0, 3) *= scale;
+    mp.b.cov.block<3, 3>(3, 0) *= scale;
+  }
+  return PredictModelC(motions, T_m_v);
+}
+
 }  // namespace
 
 ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
@@ -89,20 +143,8 @@ ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
                VoStatusName(vo.status) + ": " + vo.message + ". " + VoAdvice(vo);
     return m;
   }
-
-  // The board camera's poses in the frames the VO localised.
-  std::map<std::string, int> localised;
-  for (size_t i = 0; i < vo.frame_ids.size(); ++i) {
-    if (vo.localised[i]) localised[vo.frame_ids[i]] = static_cast<int>(i);
-  }
-  const int board = BestBoard(*metric.poses, localised);
-  CameraBoardPoses common;
-  common.camera_name = metric.poses->camera_name;
-  for (const BoardPose& p : metric.poses->poses) {
-    if (p.board_id == board && p.IsUsable() && localised.count(p.frame_id)) {
-      common.poses.push_back(p);
-    }
-  }
+  int board = -1;
+  const CameraBoardPoses common = LocalisedBoardPoses(*metric.poses, vo, &board);
   if (static_cast<int>(common.poses.size()) < kMinMotions + 1) {
     m.status = ModelStatus::kNotApplicable;
     m.reason = "fewer than 3 frames with a board pose in " + common.camera_name +
@@ -136,37 +178,14 @@ ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
   MotionJointCovariance joint;
   joint.a = board_motions.joint_cov;
   joint.b = vo_motions.joint_cov;
-  ScaledEstimationResult r = EstimateModelCWithScale(motions, options.estimator_options, joint);
-  if (r.IsUsable()) {
-    m.scale = r.scale;
-    m.sigma_scale = r.sigma_scale;
-  }
-  EstimationResult e = r.result;
-  const Rigid3 T_m_v = e.IsUsable() ? e.T_a_b : e.T_a_b_closed_form;
-  e.message += ". Scale of " + vo_name + "'s visual odometry: " +
-               (r.IsUsable() ? std::to_string(r.scale) + " m per VO unit (sigma " +
-                                   std::to_string(r.sigma_scale) + ")"
-                             : std::string("not determined"));
-  if (vo_is_a) {
-    // The estimator's T_m_v is T_b_a; the pair wants T_a_b.
-    if (e.IsUsable()) e.cov = InverseCovariance(e.T_a_b, e.cov);
-    e.T_a_b = e.T_a_b.Inverse();
-    e.T_a_b_closed_form = e.T_a_b_closed_form.Inverse();
-    e.message += " (estimated as T_" + common.camera_name + "_" + vo_name + ", inverted)";
-  }
-  SetEstimate(std::move(e), &m);
+  const ScaledEstimationResult r =
+      EstimateModelCWithScale(motions, options.estimator_options, joint);
+  const Rigid3 T_m_v = r.result.IsUsable() ? r.result.T_a_b : r.result.T_a_b_closed_form;
+  AdoptScaledEstimate(r, vo_is_a, common.camera_name, vo_name, &m);
   ListRejected(names, &m);
   ApplyConsistencyGate(options, &m);
-  // Table I on the VO camera's motions brought to metres by the estimated scale.
   if (std::isfinite(r.scale) && r.scale > 0.0) {
-    std::vector<MotionPair> metric_motions = motions;
-    for (MotionPair& mp : metric_motions) {
-      mp.b.pose.translation *= r.scale;
-      mp.b.cov.block<3, 3>(3, 3) *= r.scale * r.scale;
-      mp.b.cov.block<3, 3>(0, 3) *= r.scale;
-      mp.b.cov.block<3, 3>(3, 0) *= r.scale;
-    }
-    m.prediction = PredictModelC(metric_motions, T_m_v);
+    m.prediction = PredictScaledModelC(motions, r.scale, T_m_v);
   }
   return m;
 }
