@@ -184,86 +184,105 @@ BoardCopySplit::BoardCopySplit(const TargetSet& original, const PairCamera& b, i
   camera.poses = &poses;
 }
 
+namespace {
+
+// What one check concluded: causes the data show (`found`) and causes it cannot rule out.
+struct Causes {
+  std::vector<std::string> found, others;
+};
+
+// 1. Two prints with the same ids (Model A: one board id seen by both cameras).
+void CheckBoardCopies(const std::string& na, const std::string& nb, int shared,
+                      const PairEvidence& evidence, Causes* c) {
+  if (evidence.copies_tested && evidence.copies_model_b_status == ModelStatus::kOk) {
+    c->found.push_back(Fmt("two boards with the same ids: %s and %s see board %d in the same "
+                           "frames, but their poses fit two static prints (Model B with one "
+                           "print per camera passes the test, chi2/dof %.3g), not one board",
+                           na.c_str(), nb.c_str(), shared, evidence.copies_model_b_chi2_per_dof));
+    c->found.back() += "; declare it with --board-copies per-camera, or give each print its "
+                       "own tagIdOffset";
+  } else {
+    c->others.push_back("two boards with the same ids (if each camera faces its own print of "
+                        "board " + std::to_string(shared) +
+                        ", run with --board-copies per-camera" +
+                        (evidence.copies_tested ? "; here Model B with one print per camera does "
+                                                  "not fit either"
+                                                : "") +
+                        ")");
+  }
+}
+
+// 2. A board that moved, for Model B: tested on the board pair it used (the different boards
+// with the most common frames).
+void CheckMovedBoard(const PairCamera& a, const PairCamera& b, const CalibrateOptions& options,
+                     Causes* c) {
+  const CameraBoardPoses& pa = *a.poses;
+  const CameraBoardPoses& pb = *b.poses;
+  std::vector<std::string> ids;
+  int best_p = -1, best_q = -1;
+  size_t best_n = 0;
+  std::set<int> boards_a, boards_b;
+  for (const BoardPose& p : pa.poses) boards_a.insert(p.board_id);
+  for (const BoardPose& p : pb.poses) boards_b.insert(p.board_id);
+  for (int p : boards_a) {
+    for (int q : boards_b) {
+      if (p == q) continue;
+      const size_t n = MakePosePairs(pa, p, pb, q).size();
+      if (n > best_n) best_n = n, best_p = p, best_q = q;
+    }
+  }
+  const std::string moved =
+      best_p < 0 ? ""
+                 : MovedBoardEvidence(MakePosePairs(pa, best_p, pb, best_q, &ids), ids, options);
+  if (!moved.empty()) {
+    c->found.push_back(moved);
+  } else {
+    c->others.push_back("a board that moved during the recording");
+  }
+}
+
+// 4. Wrong intrinsics.
+void CheckIntrinsics(const PairCamera& a, const PairCamera& b, Causes* c) {
+  const std::string intrinsics = IntrinsicsEvidence(a, b);
+  if (!intrinsics.empty()) {
+    c->found.push_back(intrinsics);
+  } else if (a.intrinsics_given || b.intrinsics_given) {
+    // Given intrinsics are never refined: a wrong file shows only here.
+    c->found.push_back("wrong intrinsics: the given intrinsics (--intrinsics) are held fixed, "
+                       "and an error in them (a focal length a few percent off) biases every "
+                       "pose; calibrate them with the rig data (leave out --intrinsics) to check");
+  } else {
+    c->others.push_back("wrong intrinsics (see each camera's intrinsics status)");
+  }
+}
+
+}  // namespace
+
 void Diagnose(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
               const CalibrateOptions& options, const PairEvidence& evidence, ModelReport* m) {
   (void)targets;
   const std::string na = a.observations->camera_name, nb = b.observations->camera_name;
-  std::vector<std::string> found, others;
+  Causes c;
   const int shared = SharedBoard(a, b);
-
-  // 1. Two prints with the same ids (Model A: one board id seen by both cameras).
-  if (m->model == 'A' && shared >= 0) {
-    if (evidence.copies_tested && evidence.copies_model_b_status == ModelStatus::kOk) {
-      found.push_back(Fmt("two boards with the same ids: %s and %s see board %d in the same "
-                          "frames, but their poses fit two static prints (Model B with one print "
-                          "per camera passes the test, chi2/dof %.3g), not one board",
-                          na.c_str(), nb.c_str(), shared, evidence.copies_model_b_chi2_per_dof));
-      found.back() += "; declare it with --board-copies per-camera, or give each print its "
-                      "own tagIdOffset";
-    } else {
-      others.push_back("two boards with the same ids (if each camera faces its own print of "
-                       "board " + std::to_string(shared) +
-                       ", run with --board-copies per-camera" +
-                       (evidence.copies_tested ? "; here Model B with one print per camera does not fit "
-                                        "either"
-                                      : "") +
-                       ")");
-    }
-  }
+  if (m->model == 'A' && shared >= 0) CheckBoardCopies(na, nb, shared, evidence, &c);
   // 2. A board that moved (Models B and C rely on static boards).
   if (m->model == 'B') {
-    const CameraBoardPoses& pa = *a.poses;
-    const CameraBoardPoses& pb = *b.poses;
-    std::vector<std::string> ids;
-    // The board pair Model B used: the different boards with the most common frames.
-    int best_p = -1, best_q = -1;
-    size_t best_n = 0;
-    std::set<int> boards_a, boards_b;
-    for (const BoardPose& p : pa.poses) boards_a.insert(p.board_id);
-    for (const BoardPose& p : pb.poses) boards_b.insert(p.board_id);
-    for (int p : boards_a) {
-      for (int q : boards_b) {
-        if (p == q) continue;
-        const size_t n = MakePosePairs(pa, p, pb, q).size();
-        if (n > best_n) best_n = n, best_p = p, best_q = q;
-      }
-    }
-    const std::string moved =
-        best_p < 0 ? "" : MovedBoardEvidence(MakePosePairs(pa, best_p, pb, best_q, &ids), ids,
-                                             options);
-    if (!moved.empty()) {
-      found.push_back(moved);
-    } else {
-      others.push_back("a board that moved during the recording");
-    }
+    CheckMovedBoard(a, b, options, &c);
   } else if (m->model == 'C') {
-    others.push_back("a board that moved during the recording");
+    c.others.push_back("a board that moved during the recording");
   }
   // 3. Unsynchronised cameras (every model, when the rig moves between frames).
-  {
-    const std::string& sync = evidence.synchronisation;
-    if (!sync.empty()) {
-      found.insert(found.begin(), m->model == 'A' ? sync : sync + " (found by Model A's test)");
-    } else {
-      others.push_back("unsynchronised cameras (frames with the same name taken at different "
-                       "instants)");
-    }
-  }
-  // 4. Wrong intrinsics.
-  const std::string intrinsics = IntrinsicsEvidence(a, b);
-  if (!intrinsics.empty()) {
-    found.push_back(intrinsics);
-  } else if (a.intrinsics_given || b.intrinsics_given) {
-    // Given intrinsics are never refined: a wrong file shows only here.
-    found.push_back("wrong intrinsics: the given intrinsics (--intrinsics) are held fixed, and "
-                    "an error in them (a focal length a few percent off) biases every pose; "
-                    "calibrate them with the rig data (leave out --intrinsics) to check");
+  const std::string& sync = evidence.synchronisation;
+  if (!sync.empty()) {
+    c.found.insert(c.found.begin(), m->model == 'A' ? sync : sync + " (found by Model A's test)");
   } else {
-    others.push_back("wrong intrinsics (see each camera's intrinsics status)");
+    c.others.push_back("unsynchronised cameras (frames with the same name taken at different "
+                       "instants)");
   }
-  m->diagnosis = found;
-  for (const std::string& o : others) m->diagnosis.push_back("possible: " + o);
-  if (!found.empty()) m->reason += "; most likely: " + found.front();
+  CheckIntrinsics(a, b, &c);
+  m->diagnosis = c.found;
+  for (const std::string& o : c.others) m->diagnosis.push_back("possible: " + o);
+  if (!c.found.empty()) m->reason += "; most likely: " + c.found.front();
 }
 
 }  // namespace rigcal::internal
