@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -52,12 +53,17 @@ Error ErrorOf(const Rigid3& estimate, const Rigid3& truth) {
   return e;
 }
 
-// A shipped set's scene (test_images/SET/scene.yaml), or a scene file given by its path.
+// A set's scene file: SCENE.yaml as given, a benchmark scene (tools/bench/scenes/SET.yaml),
+// or a shipped set's (test_images/SET/scene.yaml).
+std::string ScenePath(const std::string& set) {
+  if (set.size() > 5 && set.compare(set.size() - 5, 5, ".yaml") == 0) return set;
+  const std::string bench = std::string(RIGCAL_SOURCE_DIR) + "/tools/bench/scenes/" + set + ".yaml";
+  if (std::filesystem::exists(bench)) return bench;
+  return std::string(RIGCAL_SOURCE_DIR) + "/test_images/" + set + "/scene.yaml";
+}
+
 Scene LoadScene(const std::string& set, int frames) {
-  const bool is_file = set.size() > 5 && set.compare(set.size() - 5, 5, ".yaml") == 0;
-  Scene scene = ReadSceneYaml(is_file ? set
-                                      : std::string(RIGCAL_SOURCE_DIR) + "/test_images/" + set +
-                                            "/scene.yaml");
+  Scene scene = ReadSceneYaml(ScenePath(set));
   if (scene.trajectory_type == TrajectoryType::kSweep) scene.sweep.num_frames = frames;
   if (scene.trajectory_type == TrajectoryType::kSmooth) scene.smooth.num_frames = frames;
   return scene;
@@ -233,17 +239,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (only.find(".yaml") != std::string::npos) {
-    if (seeds > 0) rigcal::Accuracy(only, seeds, frames, sigma);
-  } else {
-    const std::string line_stereo_down =
-        std::string(RIGCAL_SOURCE_DIR) + "/tools/bench/scenes/line_stereo_down.yaml";
-    for (const std::string& set : {std::string("surround_aprilgrid"), std::string("line_mixed"),
-                                   line_stereo_down}) {
-      const bool chosen = only.empty() || only == set ||
-                          (only == "line_stereo_down" && set == line_stereo_down);
-      if (seeds > 0 && chosen) rigcal::Accuracy(set, seeds, frames, sigma);
-    }
+  const std::vector<std::string> sets =
+      only.empty() ? std::vector<std::string>{"surround_aprilgrid", "line_mixed", "line_stereo_down"}
+                   : std::vector<std::string>{only};
+  for (const std::string& set : sets) {
+    if (seeds > 0) rigcal::Accuracy(set, seeds, frames, sigma);
   }
   if (time_frames > 0) rigcal::Timing(time_frames, repeats, sigma);
   return 0;

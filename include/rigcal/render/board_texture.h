@@ -37,8 +37,8 @@ const char* BoardFlavourName(BoardFlavour flavour);
 
 // The 6x6 tag36h11 data bits of `tag_id` (0..586) as apriltag 3 prints them:
 // bits[row * 6 + col], row 0 at the top of the upright tag image, col 0 at its
-// left, true = white. Taken from apriltag's tag36h11 family table (its
-// bit_x/bit_y layout). CheckError for an id outside the family.
+// left, true = white: Tag36h11Codes::Bits (rigcal/board/tag36h11.h), the code
+// book the detector decodes against. CheckError for an id outside the family.
 std::vector<bool> Tag36h11Bits(int tag_id);
 
 struct BoardTexture {
