@@ -74,10 +74,6 @@ void ParallelForWithState(int n, int num_threads, const MakeState& make_state,
 
 template <typename Body>
 void ParallelFor(int n, int num_threads, const Body& body) {
-  if (ThreadsFor(n, num_threads) == 1) {
-    for (int i = 0; i < n; ++i) body(i);
-    return;
-  }
   ParallelForWithState(n, num_threads, [] { return 0; }, [&](int&, int i) { body(i); });
 }
 
