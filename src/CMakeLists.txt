@@ -1,17 +1,40 @@
-# Modules in layering order (README, "Source layout"): each links only the ones above it.
+# Modules in layering order, lowest first: each module includes headers of, and
+# links, only modules listed before it (README, "Source layout", gives each
+# module's job). tools/check_layering.cmake reads this list and enforces it;
+# CTest runs it as layering/check.
+#
+#   util         errors, atomic files, threads, random numbers
+#   geometry     rotations, rigid transforms, covariance propagation
+#   camera       camera models (projection, Jacobians)
+#   board        calibration targets (AprilGrid, checkerboard) and the tag code book
+#   data         plain data every layer shares: observations, measurements, board
+#                poses, a dataset's cameras and frames, frame ids and their order
+#   io           files: target.yaml, camchain.yaml, observation CSVs, dataset discovery
+#   estimation   Models A, B, C on poses and covariances (no OpenCV)
+#   uncertainty  the paper's Table I predictions
+#   render       synthetic datasets with ground truth
+#   detection    board detectors on images and datasets
+#   pose         board poses with covariance, intrinsics calibration, board odometry
+#   rig          pixel-level Models A/B: the N-camera rig bundle adjustment
+#   odometry     feature-based monocular visual odometry
+#   simulation   the paper's Monte Carlo
+#   calibration  the calibrate pipeline and its result (CalibrationReport)
+#   report       console summary, results.json, camchain.yaml, report.html
+#   cli          the rigcal commands
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)
 add_subdirectory(board)
+add_subdirectory(data)
 add_subdirectory(io)
 add_subdirectory(estimation)
 add_subdirectory(uncertainty)
 add_subdirectory(render)
 add_subdirectory(detection)
 add_subdirectory(pose)
-add_subdirectory(odometry)
 add_subdirectory(rig)
+add_subdirectory(odometry)
 add_subdirectory(simulation)
-add_subdirectory(report)
 add_subdirectory(calibration)
+add_subdirectory(report)
 add_subdirectory(cli)

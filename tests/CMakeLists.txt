@@ -25,6 +25,7 @@ foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap
   set_tests_properties(render/full_${set} PROPERTIES FIXTURES_SETUP rendered_${set})
 endforeach()
 
+add_subdirectory(layering)
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)

@@ -7,8 +7,9 @@
 #include "pair_models.h"
 #include "rig_graph.h"
 #include "trust_gates.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/option_names.h"
 #include "rigcal/util/parallel.h"
 #include "rigcal/util/progress.h"
 
@@ -73,12 +74,14 @@ bool UsesVisualOdometry(const CalibrationInput& input, const CalibrateOptions& o
     throw InputError(input.dataset, obs.camera_name,
                      "no board was detected in any of its " + std::to_string(obs.frames.size()) +
                          " images; check that the target file describes the printed board "
-                         "(rigcal board TARGET.yaml) and that the board is in view, or use "
-                         "--odometry auto for a camera that sees only the scene");
+                         "(rigcal board TARGET.yaml) and that the board is in view, or use " +
+                         OptionName("CalibrateOptions::odometry") +
+                         " auto for a camera that sees only the scene");
   }
   if (!visual) return false;
   const std::string why = with_board == 0 ? "sees no board" : "sees a board in fewer than 3 frames";
   if (!options.intrinsics) {
+    const std::string intrinsics = OptionName("CalibrateOptions::intrinsics");
     throw InputError(input.dataset, obs.camera_name,
                      with_board == 0
                          ? "no board was detected in any of its " +
@@ -86,15 +89,15 @@ bool UsesVisualOdometry(const CalibrationInput& input, const CalibrateOptions& o
                                " images; check that the target file describes the printed board "
                                "(rigcal board TARGET.yaml) and that the board is in view, or, "
                                "for a camera that sees only the scene (visual odometry), give "
-                               "its intrinsics with --intrinsics camchain.yaml"
+                               "its intrinsics with " + intrinsics + " camchain.yaml"
                          : why + ", so its intrinsics cannot be calibrated and its motions "
-                                 "must come from visual odometry; give its intrinsics with "
-                                 "--intrinsics camchain.yaml");
+                                 "must come from visual odometry; give its intrinsics with " +
+                               intrinsics + " camchain.yaml");
   }
   if (index >= static_cast<int>(input.images.size()) || input.images[index].paths.empty()) {
     throw InputError(input.dataset, obs.camera_name,
                      why + " and visual odometry needs its images; calibrate the image folder "
-                           "instead of --observations");
+                           "instead of " + OptionName("CalibrationInput (observations only)"));
   }
   return true;
 }
@@ -186,7 +189,7 @@ PairReport RefusedPair(int a, int b, const std::string& why) {
   pair.camera_a = a;
   pair.camera_b = b;
   pair.intrinsics_untrusted = true;
-  for (char model : {'A', 'B', 'C'}) {
+  for (ExtrinsicModel model : {ExtrinsicModel::kA, ExtrinsicModel::kB, ExtrinsicModel::kC}) {
     ModelReport m;
     m.model = model;
     m.status = ModelStatus::kUnobservable;
@@ -313,12 +316,23 @@ const char* BoardCopiesName(BoardCopies copies) {
   return "auto";
 }
 
-void CalibrateOptions::Check() const {
-  if (model != 0 && model != 'A' && model != 'B' && model != 'C') {
-    throw InputError("", "--model", std::string("is '") + model + "'; expected auto, A, B or C");
+std::optional<OdometrySource> ParseOdometrySource(const std::string& name) {
+  for (OdometrySource s : {OdometrySource::kAuto, OdometrySource::kBoard, OdometrySource::kVisual}) {
+    if (name == OdometrySourceName(s)) return s;
   }
+  return std::nullopt;
+}
+
+std::optional<BoardCopies> ParseBoardCopies(const std::string& name) {
+  for (BoardCopies c : {BoardCopies::kAuto, BoardCopies::kShared, BoardCopies::kPerCamera}) {
+    if (name == BoardCopiesName(c)) return c;
+  }
+  return std::nullopt;
+}
+
+void CalibrateOptions::Check() const {
   if (camera_models.empty()) {
-    throw InputError("", "--models", "is empty; expected pinhole-radtan or pinhole-equi");
+    throw InputError("", OptionName("CalibrateOptions::camera_models"), "is empty; expected pinhole-radtan or pinhole-equi");
   }
   if (!(prediction_disagreement_factor > 1.0)) {
     throw InputError("", "prediction_disagreement_factor", "must be > 1");
@@ -344,7 +358,7 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   const int n = static_cast<int>(input.cameras.size());
   if (n < 1) throw InputError(input.dataset, "", "has no camera");
   if (options.camera_models.size() != 1 && static_cast<int>(options.camera_models.size()) != n) {
-    throw InputError("", "--models",
+    throw InputError("", OptionName("CalibrateOptions::camera_models"),
                      "names " + std::to_string(options.camera_models.size()) +
                          " models for " + std::to_string(n) + " cameras; give one or one per camera");
   }

@@ -9,7 +9,8 @@
 #include "pair_models.h"
 #include "rigcal/estimation/model_ax_b.h"
 #include "rigcal/estimation/model_ax_yb.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
+#include "rigcal/util/option_names.h"
 #include "trust_gates.h"
 
 namespace rigcal::internal {
@@ -138,9 +139,9 @@ std::string IntrinsicsEvidence(const PairCamera& a, const PairCamera& b) {
                "%.1f x what the detector's corner sigma predicts",
                c->observations->camera_name.c_str(), c->poses->RmsPx(), ratio);
   }
-  return out.empty() ? "" : "wrong intrinsics: " + out + ". Calibrate them with the rig data "
-                                                         "(leave out --intrinsics) or give the "
-                                                         "right file";
+  return out.empty() ? ""
+                     : "wrong intrinsics: " + out + ". Calibrate them with the rig data (leave out " +
+                           OptionName("CalibrateOptions::intrinsics") + ") or give the right file";
 }
 
 }  // namespace
@@ -199,12 +200,12 @@ void CheckBoardCopies(const std::string& na, const std::string& nb, int shared,
                            "frames, but their poses fit two static prints (Model B with one "
                            "print per camera passes the test, chi2/dof %.3g), not one board",
                            na.c_str(), nb.c_str(), shared, evidence.copies_model_b_chi2_per_dof));
-    c->found.back() += "; declare it with --board-copies per-camera, or give each print its "
-                       "own tagIdOffset";
+    c->found.back() += "; declare it with " + OptionName("CalibrateOptions::board_copies") +
+                       " per-camera, or give each print its own tagIdOffset";
   } else {
     c->others.push_back("two boards with the same ids (if each camera faces its own print of "
                         "board " + std::to_string(shared) +
-                        ", run with --board-copies per-camera" +
+                        ", run with " + OptionName("CalibrateOptions::board_copies") + " per-camera" +
                         (evidence.copies_tested ? "; here Model B with one print per camera does "
                                                   "not fit either"
                                                 : "") +
@@ -248,9 +249,10 @@ void CheckIntrinsics(const PairCamera& a, const PairCamera& b, Causes* c) {
     c->found.push_back(intrinsics);
   } else if (a.intrinsics_given || b.intrinsics_given) {
     // Given intrinsics are never refined: a wrong file shows only here.
-    c->found.push_back("wrong intrinsics: the given intrinsics (--intrinsics) are held fixed, "
-                       "and an error in them (a focal length a few percent off) biases every "
-                       "pose; calibrate them with the rig data (leave out --intrinsics) to check");
+    c->found.push_back("wrong intrinsics: the given intrinsics (" + OptionName("CalibrateOptions::intrinsics") +
+                       ") are held fixed, and an error in them (a focal length a few percent "
+                       "off) biases every pose; calibrate them with the rig data (leave out " +
+                       OptionName("CalibrateOptions::intrinsics") + ") to check");
   } else {
     c->others.push_back("wrong intrinsics (see each camera's intrinsics status)");
   }
@@ -264,17 +266,17 @@ void Diagnose(const TargetSet& targets, const PairCamera& a, const PairCamera& b
   const std::string na = a.observations->camera_name, nb = b.observations->camera_name;
   Causes c;
   const int shared = SharedBoard(a, b);
-  if (m->model == 'A' && shared >= 0) CheckBoardCopies(na, nb, shared, evidence, &c);
+  if (m->model == ExtrinsicModel::kA && shared >= 0) CheckBoardCopies(na, nb, shared, evidence, &c);
   // 2. A board that moved (Models B and C rely on static boards).
-  if (m->model == 'B') {
+  if (m->model == ExtrinsicModel::kB) {
     CheckMovedBoard(a, b, options, &c);
-  } else if (m->model == 'C') {
+  } else if (m->model == ExtrinsicModel::kC) {
     c.others.push_back("a board that moved during the recording");
   }
   // 3. Unsynchronised cameras (every model, when the rig moves between frames).
   const std::string& sync = evidence.synchronisation;
   if (!sync.empty()) {
-    c.found.insert(c.found.begin(), m->model == 'A' ? sync : sync + " (found by Model A's test)");
+    c.found.insert(c.found.begin(), m->model == ExtrinsicModel::kA ? sync : sync + " (found by Model A's test)");
   } else {
     c.others.push_back("unsynchronised cameras (frames with the same name taken at different "
                        "instants)");

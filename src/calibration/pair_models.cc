@@ -12,10 +12,11 @@
 #include "rigcal/estimation/model_ax_xb.h"
 #include "rigcal/estimation/model_ax_yb.h"
 #include "rigcal/geometry/rotation.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
 #include "rigcal/uncertainty/table1_prediction.h"
 #include "rigcal/util/parallel.h"
+#include "rigcal/util/option_names.h"
 
 namespace rigcal::internal {
 namespace {
@@ -157,7 +158,7 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
   const CameraBoardPoses& a = *ca.poses;
   const CameraBoardPoses& b = *cb.poses;
   ModelReport m;
-  m.model = 'A';
+  m.model = ExtrinsicModel::kA;
   m.method = "pose-level maximum likelihood";
   const auto fa = UsableFramesByBoard(a), fb = UsableFramesByBoard(b);
   std::vector<PosePair> pairs;
@@ -190,7 +191,7 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
   const CameraBoardPoses& a = *ca.poses;
   const CameraBoardPoses& b = *cb.poses;
   ModelReport m;
-  m.model = 'B';
+  m.model = ExtrinsicModel::kB;
   m.method = "pose-level maximum likelihood";
   // The pair of different boards (a sees p, b sees q) with the most common frames.
   const BoardPair boards = BestBoardPair(a, b, /*different_boards=*/true);
@@ -222,7 +223,7 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
   const CameraBoardPoses& a = *ca.poses;
   const CameraBoardPoses& b = *cb.poses;
   ModelReport m;
-  m.model = 'C';
+  m.model = ExtrinsicModel::kC;
   m.method = "maximum likelihood on board odometry";
   // The boards (any, equal or not) with the most frames seen by both cameras.
   const BoardPair boards = BestBoardPair(a, b, /*different_boards=*/false);
@@ -241,7 +242,8 @@ ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
     m.frame_selection = std::to_string(m.frames_used) + " of " +
                         std::to_string(m.frames_available) +
                         " frames, spread evenly over the rig's accumulated rotation (near-"
-                        "duplicate frames dropped first; the budget is --model-c-max-frames " +
+                        "duplicate frames dropped first; the budget is " +
+                        OptionName("BoardOdometryOptions::max_frames") + " " +
                         std::to_string(options.odometry_options.max_frames) + ")";
   }
   for (const MotionPair& mp : in.motions) m.theta.push_back(RotationAngle(mp.a.pose));
@@ -293,9 +295,9 @@ PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const Pa
   ParallelFor(3, options.num_threads, [&](int k) {
     ModelReport& m = pair.models[k];
     if (k == 0 && declared) {
-      m.model = 'A';
+      m.model = ExtrinsicModel::kA;
       m.status = ModelStatus::kNotApplicable;
-      m.reason = "--board-copies per-camera: each camera sees its own print of board " +
+      m.reason = OptionName("CalibrateOptions::board_copies") + " per-camera: each camera sees its own print of board " +
                  std::to_string(shared) + ", so there is no common board";
     } else if (k == 0) {
       m = RunModelA(targets, a, b, options);
@@ -319,7 +321,7 @@ PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const Pa
                                       : std::numeric_limits<double>::quiet_NaN();
     if (declared || model_b.status == ModelStatus::kOk) {
       pair.board_copies =
-          (declared ? std::string("declared (--board-copies per-camera)")
+          (declared ? "declared (" + OptionName("CalibrateOptions::board_copies") + " per-camera)"
                     : std::string("detected")) +
           ": each camera sees its own print of board " + std::to_string(shared) +
           " (same tag ids); " + b.observations->camera_name + "'s print is solved as a second board, id " +

@@ -5,7 +5,7 @@
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/util/progress.h"
 #include "rigcal/pose/board_pose.h"
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal::internal {
 

@@ -7,6 +7,7 @@
 
 #include "pair_models.h"
 #include "rigcal/geometry/covariance_propagation.h"
+#include "rigcal/util/option_names.h"
 
 namespace rigcal::internal {
 namespace {
@@ -24,7 +25,7 @@ double Median(std::vector<double> v) {
 }
 
 struct Candidate {
-  char model;
+  ExtrinsicModel model;
   double sigma_t;    // standard deviation of the translation vector (sqrt trace), m
   double inflation;  // sqrt(chi2/dof) when applied, else 1
   bool weak;
@@ -48,11 +49,11 @@ void AddModelNotes(const CalibrateOptions& options, const ModelReport& m, PairRe
   if (m.consistency.noise_underestimated) {
     char buf[400];
     std::snprintf(buf, sizeof(buf),
-                  "Model %c: chi2/dof %.3g fails the chi-square test at level %g, within the "
+                  "Model %s: chi2/dof %.3g fails the chi-square test at level %g, within the "
                   "variance factor %.0f that unmodelled per-view errors (lens model, board "
                   "flatness, timing jitter) explain: the estimate is kept, but its sigmas are "
                   "likely %.1fx too small.",
-                  m.model, m.consistency.chi2 / m.consistency.dof, m.consistency.alpha,
+                  ExtrinsicModelName(m.model), m.consistency.chi2 / m.consistency.dof, m.consistency.alpha,
                   m.consistency.max_variance_factor,
                   std::sqrt(m.consistency.chi2 / m.consistency.dof));
     pair->notes.push_back(buf);
@@ -65,14 +66,14 @@ void AddModelNotes(const CalibrateOptions& options, const ModelReport& m, PairRe
       ratio < 1.0 / options.prediction_disagreement_factor) {
     char buf[512];
     std::snprintf(buf, sizeof(buf),
-                  "Model %c: Table I (%s) predicts sigma|xi| = %s, the estimator's "
+                  "Model %s: Table I (%s) predicts sigma|xi| = %s, the estimator's "
                   "covariance gives %s (ratio %.2f). Table I is a first-order, "
                   "correlation-free analysis%s; the estimator's covariance uses every "
                   "measurement's full 6x6 covariance.",
-                  m.model, m.prediction.equation.c_str(), Mm(pred).c_str(), Mm(est).c_str(),
+                  ExtrinsicModelName(m.model), m.prediction.equation.c_str(), Mm(pred).c_str(), Mm(est).c_str(),
                   ratio,
-                  m.model == 'A'   ? " that also drops the direction noise of the translations"
-                  : m.model == 'C' ? " whose triangle geometry assumes rotation axes "
+                  m.model == ExtrinsicModel::kA   ? " that also drops the direction noise of the translations"
+                  : m.model == ExtrinsicModel::kC ? " whose triangle geometry assumes rotation axes "
                                      "perpendicular to xi"
                                    : " that also assumes Sigma_psi = Sigma_theta / 4");
     pair->notes.push_back(buf);
@@ -83,7 +84,7 @@ void AddModelNotes(const CalibrateOptions& options, const ModelReport& m, PairRe
 std::string CandidateFigures(const std::vector<Candidate>& candidates) {
   std::string figures;
   for (const Candidate& c : candidates) {
-    figures += (figures.empty() ? "" : ", ") + std::string(1, c.model) + " " +
+    figures += (figures.empty() ? "" : ", ") + std::string(ExtrinsicModelName(c.model)) + " " +
                Mm(c.sigma_t * c.inflation) + (c.inflation > 1.0 ? " (inflated by chi2)" : "") +
                (c.weak ? " (weak direction)" : "");
   }
@@ -93,13 +94,16 @@ std::string CandidateFigures(const std::vector<Candidate>& candidates) {
 // The model --model asked for, when it is usable; otherwise why not.
 void RecommendRequested(const CalibrateOptions& options, const std::string& figures,
                         PairReport* pair) {
-  const ModelReport* m = pair->Model(options.model);
+  const ExtrinsicModel requested = *options.model;
+  const ModelReport* m = pair->Model(requested);
+  const std::string name = ExtrinsicModelName(requested);
+  const std::string requested_by = OptionName("CalibrateOptions::model");
   if (m != nullptr && m->status == ModelStatus::kOk) {
-    pair->recommended = options.model;
-    pair->recommendation = std::string("Model ") + options.model + " was requested (--model).";
+    pair->recommended = requested;
+    pair->recommendation = "Model " + name + " was requested (" + requested_by + ").";
   } else {
-    pair->recommendation = std::string("Model ") + options.model +
-                           " was requested (--model) but is " +
+    pair->recommendation = "Model " + name +
+                           " was requested (" + requested_by + ") but is " +
                            (m ? ModelStatusName(m->status) : "not available") +
                            (m && !m->reason.empty() ? ": " + m->reason : "");
   }
@@ -119,12 +123,12 @@ const Candidate* BestCandidate(const std::vector<Candidate>& candidates) {
 }
 
 // The paper's rule of thumb as context for the chosen model.
-std::string RuleOfThumb(char model, const PairReport& pair) {
-  if (model == 'A') {
+std::string RuleOfThumb(ExtrinsicModel model, const PairReport& pair) {
+  if (model == ExtrinsicModel::kA) {
     return " This agrees with the paper's rule of thumb: Model A wherever a common board is seen.";
   }
-  if (model == 'C') {
-    const ModelReport* c = pair.Model('C');
+  if (model == ExtrinsicModel::kC) {
+    const ModelReport* c = pair.Model(ExtrinsicModel::kC);
     const double median_theta_deg =
         c && !c->theta.empty() ? Median(c->theta) * 180.0 / M_PI : 0.0;
     char buf[200];
@@ -148,7 +152,7 @@ void Recommend(const CalibrateOptions& options, PairReport* pair) {
     AddModelNotes(options, m, pair);
   }
   const std::string figures = CandidateFigures(candidates);
-  if (options.model != 0) {
+  if (options.model) {
     RecommendRequested(options, figures, pair);
     return;
   }

@@ -16,8 +16,9 @@
 
 #include "trust_gates.h"
 #include "rigcal/geometry/covariance_propagation.h"
-#include "rigcal/report/results_writer.h"
+#include "rigcal/calibration/calibration_report.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
+#include "rigcal/util/option_names.h"
 
 namespace rigcal::internal {
 
@@ -360,7 +361,7 @@ std::string Disconnected(const CalibrationReport& report, int k) {
     std::string cause = p.recommendation;
     for (const ModelReport& m : p.models) {
       if (m.status != ModelStatus::kNotApplicable && !m.reason.empty()) {
-        cause = std::string("Model ") + m.model + " " + ModelStatusName(m.status) + ": " + m.reason;
+        cause = std::string("Model ") + ExtrinsicModelName(m.model) + " " + ModelStatusName(m.status) + ": " + m.reason;
         break;
       }
     }
@@ -377,8 +378,8 @@ std::string Disconnected(const CalibrationReport& report, int k) {
        " frames and shares one with a connected camera in " + std::to_string(shared) +
        ". To connect it, record frames in which it "
        "and a connected camera see the same board (Model A), or move the rig with rotations "
-       "about at least two axes while it sees a static board or, with --odometry auto, a "
-       "textured scene (Models B and C)";
+       "about at least two axes while it sees a static board or, with " +
+       OptionName("CalibrateOptions::odometry") + " auto, a textured scene (Models B and C)";
   return s;
 }
 
@@ -463,8 +464,8 @@ class GraphRig {
     rigid_evidence_.assign(g_.n, false);
     for (const PairReport& p : report_.pairs) {
       if (uses_vo_[p.camera_a] || uses_vo_[p.camera_b] || !p.board_copies.empty()) continue;
-      const ModelReport* a = p.Model('A');
-      const ModelReport* b = p.Model('B');
+      const ModelReport* a = p.Model(ExtrinsicModel::kA);
+      const ModelReport* b = p.Model(ExtrinsicModel::kB);
       const bool a_ok = a != nullptr && a->status == ModelStatus::kOk;
       const bool b_ok = b != nullptr && b->status == ModelStatus::kOk;
       if (!a_ok && !b_ok) continue;
@@ -571,7 +572,7 @@ class GraphRig {
             Compose(EdgeSourced(g_, static_cast<int>(k), unknown, source), *T_[known]);
         Settle(unknown);
         rig_.cameras[unknown].via = CamName(report_, known) + " -> " + CamName(report_, unknown) +
-                                    " (Model " + std::string(1, rig_.edges[k].model) + ")" +
+                                    " (Model " + std::string(ExtrinsicModelName(*rig_.edges[k].model)) + ")" +
                                     (joint_of_[unknown] >= 0 ? ", then the joint adjustment" : "");
         progress = true;
       }
@@ -669,7 +670,7 @@ void BuildRig(const CalibrationInput& input, const CalibrateOptions& options,
     c.T_cam_ref = ToCnCnm1(m->estimate);
     c.cov = ToCnCnm1Covariance(m->estimate);
     c.via = CamName(*report, 0) + " -> " + CamName(*report, 1) + " (Model " +
-            std::string(1, m->model) + ")";
+            ExtrinsicModelName(m->model) + ")";
     rig.cov = c.cov;
     return;
   }

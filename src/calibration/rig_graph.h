@@ -16,7 +16,7 @@
 #include "pair_models.h"
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/geometry/rigid3.h"
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal::internal {
 

@@ -13,10 +13,10 @@
 #include <Eigen/Core>
 
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/pose/board_pose.h"
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal::internal {
 

@@ -121,7 +121,7 @@ TableIPrediction PredictScaledModelC(std::vector<MotionPair> motions, double sca
 ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
                             const CalibrateOptions& options) {
   ModelReport m;
-  m.model = 'C';
+  m.model = ExtrinsicModel::kC;
   m.method = "maximum likelihood on board odometry and monocular visual odometry, scale estimated";
   const std::string name_a = ca.poses->camera_name, name_b = cb.poses->camera_name;
   m.odometry = std::string(ca.vo ? "visual" : "board") + " (" + name_a + "), " +

@@ -3,4 +3,4 @@ rigcal_add_library(cli
        calibrate_command.cc simulate_command.cc
   DEPS rigcal_calibration rigcal_simulation rigcal_simulation_opencv rigcal_render
        rigcal_detection rigcal_report rigcal_io rigcal_board rigcal_util CLI11::CLI11
-  PRIVATE_DEPS yaml-cpp ${OpenCV_LIBS})
+  PRIVATE_DEPS ${OpenCV_LIBS})

@@ -26,10 +26,10 @@
 #include "rigcal/cli/command.h"
 #include "rigcal/detection/board_detector.h"
 #include "rigcal/detection/dataset_detection.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/io/dataset.h"
 #include "rigcal/io/target_yaml.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/report/console_summary.h"
 #include "rigcal/report/html_report.h"
 #include "rigcal/report/results_writer.h"
@@ -182,25 +182,22 @@ class OutputFolderLock {
 CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::string>& models,
                              const std::string& motion_pairs, const std::string& intrinsics_path) {
   CalibrateOptions options;
-  if (model == "auto") {
-    options.model = 0;
-  } else if (model == "A" || model == "B" || model == "C") {
-    options.model = model[0];
-  } else {
-    throw InputError("", "--model", "is '" + model + "'; expected auto, A, B or C");
+  if (model != "auto") {
+    options.model = ParseExtrinsicModel(model);
+    if (!options.model) {
+      throw InputError("", "--model", "is '" + model + "'; expected auto, A, B or C");
+    }
   }
   if (!models.empty()) {
     options.camera_models.clear();
     for (const std::string& m : models) options.camera_models.push_back(ParseCameraModelName(m, "", "--models"));
   }
-  if (motion_pairs == "consecutive") {
-    options.odometry_options.selection = MotionPairSelection::kConsecutive;
-  } else if (motion_pairs == "large-rotation") {
-    options.odometry_options.selection = MotionPairSelection::kLargeRotation;
-  } else {
+  const std::optional<MotionPairSelection> selection = ParseMotionPairSelection(motion_pairs);
+  if (!selection) {
     throw InputError("", "--motion-pairs",
                      "is '" + motion_pairs + "'; expected consecutive or large-rotation");
   }
+  options.odometry_options.selection = *selection;
   if (!intrinsics_path.empty()) {
     options.intrinsics = ReadCamchainYaml(intrinsics_path);
     options.intrinsics_file = intrinsics_path;
@@ -483,15 +480,11 @@ int RunCalibrate(int argc, char** argv) {
 
   // Everything that can be checked before the work starts.
   CalibrateOptions options = MakeOptions(model, models, motion_pairs, intrinsics_path);
-  if (odometry == "auto") {
-    options.odometry = OdometrySource::kAuto;
-  } else if (odometry == "board") {
-    options.odometry = OdometrySource::kBoard;
-  } else if (odometry == "visual") {
-    options.odometry = OdometrySource::kVisual;
-  } else {
+  const std::optional<OdometrySource> source = ParseOdometrySource(odometry);
+  if (!source) {
     throw InputError("", "--odometry", "is '" + odometry + "'; expected auto, board or visual");
   }
+  options.odometry = *source;
   if (max_pixels <= 0) {
     throw InputError("", "--max-image-pixels", "is " + std::to_string(max_pixels) + "; must be > 0");
   }
@@ -499,16 +492,12 @@ int RunCalibrate(int argc, char** argv) {
   options.odometry_options.max_frames = model_c_max_frames;
   options.num_threads = threads;
   options.show_progress = true;
-  if (board_copies == "auto") {
-    options.board_copies = BoardCopies::kAuto;
-  } else if (board_copies == "shared") {
-    options.board_copies = BoardCopies::kShared;
-  } else if (board_copies == "per-camera") {
-    options.board_copies = BoardCopies::kPerCamera;
-  } else {
+  const std::optional<BoardCopies> copies = ParseBoardCopies(board_copies);
+  if (!copies) {
     throw InputError("", "--board-copies",
                      "is '" + board_copies + "'; expected auto, shared or per-camera");
   }
+  options.board_copies = *copies;
   options.Check();
   CalibrationInput input;
   input.dataset = dataset_dir.empty() ? observations_dir : dataset_dir;

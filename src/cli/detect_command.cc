@@ -12,7 +12,7 @@
 #include "rigcal/detection/board_detector.h"
 #include "rigcal/detection/dataset_detection.h"
 #include "rigcal/detection/detection_drawing.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/io/dataset.h"
 #include "rigcal/io/target_yaml.h"
 #include "rigcal/util/atomic_file.h"

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rigcal/cli/command.h"
+#include "rigcal/io/yaml_reader.h"
 #include "rigcal/report/plots.h"
 #include "rigcal/simulation/opencv_hand_eye.h"
 #include "rigcal/util/atomic_file.h"
@@ -32,36 +33,18 @@ const std::vector<std::string>& ConfigKeys() {
   return keys;
 }
 
-std::string Line(const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
-}
-
-std::string Join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
+using yaml::LineOf;
 
 double Number(const std::string& file, const std::string& key, const YAML::Node& node) {
-  double v = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-    throw InputError(file, key, "expected a finite number" + Line(node));
-  }
-  return v;
+  return yaml::ReadDouble(node, file, key, "a finite number");
 }
 
 long long Integer(const std::string& file, const std::string& key, const YAML::Node& node) {
-  long long v = 0;
-  if (!node.IsScalar() || !YAML::convert<long long>::decode(node, v)) {
-    throw InputError(file, key, "expected an integer" + Line(node));
-  }
-  return v;
+  return yaml::ReadInt64(node, file, key, "an integer");
 }
 
 std::string Text(const std::string& file, const std::string& key, const YAML::Node& node) {
-  if (!node.IsScalar()) throw InputError(file, key, "expected a text value" + Line(node));
-  return node.Scalar();
+  return yaml::ReadString(node, file, key, "a text value");
 }
 
 RotationAxes ParseAxes(const std::string& file, const std::string& key, const std::string& v) {
@@ -156,34 +139,27 @@ void PrintSummary(const SimulationResult& r, std::ostream& out) {
 }  // namespace
 
 SimulateConfig ReadSimulateConfig(const std::string& path, const SimulateConfig& base) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "", "cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, "", std::string("not valid YAML: ") + e.what());
-  }
+  const YAML::Node root = yaml::LoadYamlFile(path, /*allow_empty=*/true);
   SimulateConfig c = base;
   if (root.IsNull()) return c;
-  if (!root.IsMap()) throw InputError(path, "(top level)", "expected a map of keys" + Line(root));
-  std::set<std::string> seen;
-  for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    const YAML::Node& v = entry.second;
+  const std::string expected = "a mapping of keys";
+  if (!root.IsMap()) yaml::ReadMapping(root, path, "(top level)", expected);  // throws
+  for (const yaml::MapEntry& entry : yaml::ReadMapping(root, path, "", expected)) {
+    const std::string& key = entry.key;
+    const YAML::Node& v = entry.value;
     const auto& keys = ConfigKeys();
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
       throw InputError(path, key,
-                       "unknown key" + Line(entry.first) + "; accepted keys: " + Join(keys));
+                       "unknown key" + LineOf(entry.key_node) + "; accepted keys: " +
+                           yaml::JoinKeys(keys));
     }
-    if (!seen.insert(key).second) throw InputError(path, key, "duplicate key" + Line(entry.first));
     SimulationOptions& o = c.options;
     if (key == "trials") {
       o.trials = static_cast<int>(Integer(path, key, v));
     } else if (key == "poses") {
       o.scenario.count = static_cast<int>(Integer(path, key, v));
     } else if (key == "thetas_deg") {
-      if (!v.IsSequence()) throw InputError(path, key, "expected a list of degrees" + Line(v));
+      if (!v.IsSequence()) throw InputError(path, key, "expected a list of degrees" + LineOf(v));
       std::vector<double> deg;
       for (const auto& x : v) deg.push_back(Number(path, key, x));
       o.thetas = ThetasFromDegrees(path, key, deg);
@@ -220,11 +196,7 @@ SimulateConfig ReadSimulateConfig(const std::string& path, const SimulateConfig&
     } else if (key == "max_iterations") {
       o.solver.max_iterations = static_cast<int>(Integer(path, key, v));
     } else if (key == "opencv") {
-      bool b = false;
-      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
-        throw InputError(path, key, "expected true or false" + Line(v));
-      }
-      c.opencv = b;
+      c.opencv = yaml::ReadBool(v, path, key);
     }
   }
   Validate(path, c);

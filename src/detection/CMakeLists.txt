@@ -1,4 +1,4 @@
-# Board detection (AprilGrids, checkerboards) and observation files. Runs
+# Board detection (AprilGrids, checkerboards) in images and datasets. Runs
 # apriltag's quad detector (board only reads its code table); sees OpenCV.
 rigcal_add_library(detection
   SRCS
@@ -9,10 +9,8 @@ rigcal_add_library(detection
     detection_drawing.cc
     corner_refinement.cc
     homography.cc
-    observation.cc
-    observation_io.cc
     quad_candidates.cc
     tag_decoder.cc
     tag_family.cc
-  DEPS rigcal_io rigcal_board rigcal_util Eigen3::Eigen ${OpenCV_LIBS}
+  DEPS rigcal_data rigcal_board rigcal_util Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE_DEPS apriltag::apriltag)

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rigcal/util/error.h"
+#include "rigcal/util/option_names.h"
 
 namespace rigcal {
 namespace {
@@ -176,7 +177,8 @@ bool DecodeGrayImage(const std::vector<uchar>& bytes, cv::Mat* gray, std::string
   if (ImageHeaderSize(bytes, &width, &height) && width * height > max_pixels) {
     *problem = std::to_string(width) + "x" + std::to_string(height) +
                " pixels, above the limit of " + std::to_string(max_pixels) +
-               " (raise it with --max-image-pixels if the images really are that large)";
+               " (raise it with " + OptionName("DetectorOptions::max_image_pixels") +
+               " if the images really are that large)";
     return false;
   }
   cv::Mat decoded;
@@ -192,7 +194,8 @@ bool DecodeGrayImage(const std::vector<uchar>& bytes, cv::Mat* gray, std::string
   if (static_cast<long long>(decoded.cols) * decoded.rows > max_pixels) {
     *problem = std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows) +
                " pixels, above the limit of " + std::to_string(max_pixels) +
-               " (raise it with --max-image-pixels if the images really are that large)";
+               " (raise it with " + OptionName("DetectorOptions::max_image_pixels") +
+               " if the images really are that large)";
     return false;
   }
   if (decoded.depth() == CV_16U) SixteenToEightBit(decoded, &decoded);

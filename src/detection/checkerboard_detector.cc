@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rigcal/detection/corner_refinement.h"
-#include "rigcal/io/dataset.h"
+#include "rigcal/data/dataset.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {

@@ -8,6 +8,7 @@
 
 #include "rigcal/detection/checkerboard_detector.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/option_names.h"
 #include "rigcal/util/parallel.h"
 #include "rigcal/util/progress.h"
 
@@ -26,7 +27,8 @@ struct Task {
 
 void DatasetDetectionOptions::Check() const {
   if (num_threads < 0) {
-    throw InputError("", "--threads", "is " + std::to_string(num_threads) + "; must be >= 0");
+    throw InputError("", OptionName("DatasetDetectionOptions::num_threads"),
+                     "is " + std::to_string(num_threads) + "; must be >= 0");
   }
   detector.Check();
 }

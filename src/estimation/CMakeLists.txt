@@ -2,8 +2,8 @@
 # poses and covariances only (README, "Source layout").
 rigcal_add_library(estimation
   SRCS
-    measurements.cc
     estimation_result.cc
+    extrinsic_model.cc
     estimator_options.cc
     nuisance_problem.cc
     observability.cc
@@ -17,5 +17,5 @@ rigcal_add_library(estimation
     solvers/solve_ax_yb_shah.cc
     solvers/solve_ax_xb_park_martin.cc
     solvers/solve_ax_xb_scaled.cc
-  DEPS rigcal_geometry rigcal_util Eigen3::Eigen Ceres::ceres)
+  DEPS rigcal_data rigcal_geometry rigcal_util Eigen3::Eigen Ceres::ceres)
 target_include_directories(rigcal_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

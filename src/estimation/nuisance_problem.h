@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "rigcal/estimation/estimator_options.h"
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 #include "rigcal/geometry/rigid3.h"
 #include "rigcal/geometry/se3_manifold.h"
 

@@ -8,7 +8,7 @@
 #include "observability.h"
 #include "rigcal/estimation/estimation_result.h"
 #include "rigcal/estimation/estimator_options.h"
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 
 namespace rigcal::internal {
 

@@ -7,15 +7,15 @@
 
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
-#include "yaml_util.h"
+#include "rigcal/io/yaml_reader.h"
 
 namespace rigcal {
 namespace {
 
-using io_internal::FormatDouble;
-using io_internal::JoinKeys;
-using io_internal::LineOf;
-using io_internal::MapEntry;
+using yaml::FormatDouble;
+using yaml::JoinKeys;
+using yaml::LineOf;
+using yaml::MapEntry;
 
 constexpr double kRotationTolerance = 1e-6;
 
@@ -59,7 +59,7 @@ Rigid3 ReadTransform(const YAML::Node& node, const std::string& source, const st
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r) {
     const std::vector<double> row =
-        io_internal::ReadDoubleList(node[r], source, field + "[" + std::to_string(r) + "]", 4,
+        yaml::ReadDoubleList(node[r], source, field + "[" + std::to_string(r) + "]", 4,
                                     "4 numbers (one row of " + expected + ")");
     for (int c = 0; c < 4; ++c) m(r, c) = row[static_cast<size_t>(c)];
   }
@@ -94,13 +94,13 @@ void ReadResolution(const YAML::Node& node, const std::string& source, const std
     throw InputError(source, field,
                      "is not a list of 2 values" + LineOf(node) + "; expected " + expected);
   }
-  intrinsics->width = io_internal::ReadInt(node[0], source, field + "[0]", expected);
-  intrinsics->height = io_internal::ReadInt(node[1], source, field + "[1]", expected);
+  intrinsics->width = yaml::ReadInt(node[0], source, field + "[0]", expected);
+  intrinsics->height = yaml::ReadInt(node[1], source, field + "[1]", expected);
 }
 
 CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
                            const std::string& name, int number) {
-  const std::vector<MapEntry> entries = io_internal::ReadMapping(
+  const std::vector<MapEntry> entries = yaml::ReadMapping(
       node, source, name, "a mapping with " + JoinKeys(RequiredCameraKeys()));
   std::map<std::string, YAML::Node> values;
   for (const MapEntry& entry : entries) {
@@ -130,13 +130,13 @@ CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
   CamchainCamera camera;
   CameraIntrinsics& in = camera.intrinsics;
   in.camera_model =
-      io_internal::ReadString(values["camera_model"], source, field("camera_model"), "pinhole");
-  in.distortion_model = io_internal::ReadString(values["distortion_model"], source,
+      yaml::ReadString(values["camera_model"], source, field("camera_model"), "pinhole");
+  in.distortion_model = yaml::ReadString(values["distortion_model"], source,
                                                 field("distortion_model"), "radtan or equidistant");
-  const std::vector<double> k = io_internal::ReadDoubleList(
+  const std::vector<double> k = yaml::ReadDoubleList(
       values["intrinsics"], source, field("intrinsics"), 4, "4 numbers [fu, fv, pu, pv] in pixels");
   std::copy(k.begin(), k.end(), in.intrinsics.begin());
-  in.distortion_coeffs = io_internal::ReadDoubleList(
+  in.distortion_coeffs = yaml::ReadDoubleList(
       values["distortion_coeffs"], source, field("distortion_coeffs"), 4,
       "4 numbers ([k1, k2, r1, r2] for radtan, [k1, k2, k3, k4] for equidistant)");
   ReadResolution(values["resolution"], source, field("resolution"), &in);
@@ -232,9 +232,9 @@ void Camchain::Check() const {
 }
 
 Camchain ParseCamchainYaml(const std::string& yaml_text, const std::string& source_name) {
-  const YAML::Node root = io_internal::LoadYaml(yaml_text, source_name);
+  const YAML::Node root = yaml::LoadYaml(yaml_text, source_name);
   const std::vector<MapEntry> entries =
-      io_internal::ReadMapping(root, source_name, "", "a mapping with cam0, cam1, ...");
+      yaml::ReadMapping(root, source_name, "", "a mapping with cam0, cam1, ...");
   std::map<int, const MapEntry*> by_number;
   for (const MapEntry& entry : entries) {
     const int number = CameraNumber(entry.key);

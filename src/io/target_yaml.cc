@@ -7,15 +7,15 @@
 
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
-#include "yaml_util.h"
+#include "rigcal/io/yaml_reader.h"
 
 namespace rigcal {
 namespace {
 
-using io_internal::FormatDouble;
-using io_internal::JoinKeys;
-using io_internal::LineOf;
-using io_internal::MapEntry;
+using yaml::FormatDouble;
+using yaml::JoinKeys;
+using yaml::LineOf;
+using yaml::MapEntry;
 
 // Largest tag size or square spacing taken for metres (see CheckPlausibleLength).
 constexpr double kMaxPlausibleLengthM = 2.0;
@@ -105,10 +105,10 @@ class TargetEntry {
     return it == found_.end() ? LineOf(node_) : LineOf(it->second.value);
   }
   int Int(const std::string& name, const std::string& expected) const {
-    return io_internal::ReadInt(found_.at(name).value, source_, FieldOf(name), expected);
+    return yaml::ReadInt(found_.at(name).value, source_, FieldOf(name), expected);
   }
   double Double(const std::string& name, const std::string& expected) const {
-    return io_internal::ReadDouble(found_.at(name).value, source_, FieldOf(name), expected);
+    return yaml::ReadDouble(found_.at(name).value, source_, FieldOf(name), expected);
   }
   // Lengths in target.yaml are metres. A value above kMaxPlausibleLengthM is
   // almost surely millimetres or centimetres by mistake (tagSize: 88): an
@@ -170,7 +170,7 @@ class TargetEntry {
 Board ParseTarget(const YAML::Node& node, const std::string& source, const std::string& field,
                   bool in_list) {
   const std::string prefix = field.empty() ? "" : field + ".";
-  const std::vector<MapEntry> entries = io_internal::ReadMapping(
+  const std::vector<MapEntry> entries = yaml::ReadMapping(
       node, source, field, "a mapping with target_type and the board's parameters");
   const YAML::Node* type_node = nullptr;
   for (const MapEntry& entry : entries) {
@@ -180,7 +180,7 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
     throw InputError(source, prefix + "target_type",
                      "is missing" + LineOf(node) + "; expected 'aprilgrid' or 'checkerboard'");
   }
-  const std::string type = io_internal::ReadString(*type_node, source, prefix + "target_type",
+  const std::string type = yaml::ReadString(*type_node, source, prefix + "target_type",
                                                    "'aprilgrid' or 'checkerboard'");
   TargetEntry target(node, source, prefix);
   const char* const kIdExpected = "an integer board id >= 0";
@@ -265,8 +265,8 @@ void WriteBoard(const Board& board, const std::string& indent, bool with_ids,
 }  // namespace
 
 TargetSet ParseTargetYaml(const std::string& yaml_text, const std::string& source_name) {
-  const YAML::Node root = io_internal::LoadYaml(yaml_text, source_name);
-  const std::vector<MapEntry> entries = io_internal::ReadMapping(
+  const YAML::Node root = yaml::LoadYaml(yaml_text, source_name);
+  const std::vector<MapEntry> entries = yaml::ReadMapping(
       root, source_name, "",
       "a mapping with target_type (one board) or targets (a list of boards)");
   const MapEntry* targets = nullptr;

@@ -11,6 +11,6 @@ rigcal_add_library(odometry
     visual_odometry.cc
     vo_geometry.cc
     vo_map.cc
-  DEPS rigcal_pose rigcal_detection rigcal_estimation rigcal_camera rigcal_geometry rigcal_util
+  DEPS rigcal_pose rigcal_detection rigcal_estimation rigcal_data rigcal_camera rigcal_geometry rigcal_util
        Eigen3::Eigen Ceres::ceres
   PRIVATE_DEPS ${OpenCV_LIBS} opencv_video)

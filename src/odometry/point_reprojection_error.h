@@ -1,6 +1,7 @@
-// Ceres cost functor for the reprojection of a map point into a frame,
-// header-only and templated on the camera model (camera_models.h), so that
-// distortion has one implementation in rigcal. Intrinsics are constants.
+// Ceres cost functor for the reprojection of a map point into a frame. Its point
+// is a parameter and its intrinsics are constants, so it is not rigcal's
+// reprojection functor itself but is built from the same two helpers
+// (camera/reprojection_error.h): one projection, one residual.
 //
 // Residual (2-vector, pixels):
 //   r = Model::Project(intrinsics, T_cam_world * point_in_world) - pixel
@@ -18,6 +19,8 @@
 #include <Eigen/Geometry>
 #include <ceres/autodiff_cost_function.h>
 
+#include "rigcal/camera/reprojection_error.h"
+
 namespace rigcal::vo {
 
 template <typename CameraModel>
@@ -33,18 +36,11 @@ class PointReprojectionError {
 
   template <typename T>
   bool operator()(const T* cam_from_world, const T* point_in_world, T* residuals) const {
-    const Eigen::Quaternion<T> q(cam_from_world[3], cam_from_world[0], cam_from_world[1],
-                                 cam_from_world[2]);
-    const Eigen::Matrix<T, 3, 1> t(cam_from_world[4], cam_from_world[5], cam_from_world[6]);
     const Eigen::Matrix<T, 3, 1> p(point_in_world[0], point_in_world[1], point_in_world[2]);
-    const Eigen::Matrix<T, 3, 1> point_in_cam = q * p + t;
     T params[kNumIntrinsics];
     for (int i = 0; i < kNumIntrinsics; ++i) params[i] = T(intrinsics_[i]);
-    T projected[2];
-    if (!CameraModel::Project(params, point_in_cam.data(), projected)) return false;
-    residuals[0] = projected[0] - T(pixel_.x());
-    residuals[1] = projected[1] - T(pixel_.y());
-    return true;
+    return ReprojectionResidual<CameraModel>(params, TransformPoint(cam_from_world, p), pixel_,
+                                             1.0, residuals);
   }
 
   // The autodiff cost function (residual 2, blocks 7 and 3).

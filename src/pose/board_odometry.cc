@@ -7,8 +7,9 @@
 
 #include <Eigen/Cholesky>
 
-#include "rigcal/io/dataset.h"
+#include "rigcal/data/dataset.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/option_names.h"
 
 namespace rigcal {
 namespace {
@@ -90,6 +91,14 @@ const char* MotionPairSelectionName(MotionPairSelection selection) {
   return "unknown";
 }
 
+std::optional<MotionPairSelection> ParseMotionPairSelection(const std::string& name) {
+  for (MotionPairSelection s :
+       {MotionPairSelection::kConsecutive, MotionPairSelection::kLargeRotation}) {
+    if (name == MotionPairSelectionName(s)) return s;
+  }
+  return std::nullopt;
+}
+
 void BoardOdometryOptions::Check() const {
   if (!(min_rotation_rad >= 0.0 && min_rotation_rad < M_PI)) {
     std::ostringstream s;
@@ -97,7 +106,7 @@ void BoardOdometryOptions::Check() const {
     throw InputError("", "BoardOdometryOptions.min_rotation_rad", s.str());
   }
   if (max_frames != 0 && max_frames < 3) {
-    throw InputError("", "--model-c-max-frames",
+    throw InputError("", OptionName("BoardOdometryOptions::max_frames"),
                      "is " + std::to_string(max_frames) +
                          "; Model C needs at least 3 frames (0: all frames)");
   }

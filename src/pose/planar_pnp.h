@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/geometry/rigid3.h"
 
 namespace rigcal::internal {

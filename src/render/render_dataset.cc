@@ -11,6 +11,7 @@
 #include "rigcal/io/target_yaml.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/option_names.h"
 #include "rigcal/util/parallel.h"
 
 namespace rigcal {
@@ -38,15 +39,16 @@ std::string EncodePng(const GrayImage& image, int compression) {
 void PrepareOutDir(const std::string& out_dir, int num_cameras, bool overwrite) {
   std::error_code ec;
   if (fs::exists(out_dir) && !fs::is_directory(out_dir)) {
-    throw InputError(out_dir, "--out", "exists and is not a folder");
+    throw InputError(out_dir, OptionName("RenderDataset::out_dir"), "exists and is not a folder");
   }
   const bool has_dataset = fs::exists(fs::path(out_dir) / "target.yaml") ||
                            fs::exists(fs::path(out_dir) / "groundtruth") ||
                            fs::exists(fs::path(out_dir) / "cam0");
   if (has_dataset && !overwrite) {
-    throw InputError(out_dir, "--out",
-                     "already holds a dataset (target.yaml, cam0/ or groundtruth/); pass --force "
-                     "to replace its images and ground truth");
+    throw InputError(out_dir, OptionName("RenderDataset::out_dir"),
+                     "already holds a dataset (target.yaml, cam0/ or groundtruth/); pass " +
+                         OptionName("RenderDataset::overwrite") +
+                         " to replace its images and ground truth");
   }
   if (has_dataset) {
     for (int c = 0;; ++c) {
@@ -66,10 +68,16 @@ void PrepareOutDir(const std::string& out_dir, int num_cameras, bool overwrite) 
   }
   for (int c = 0; c < num_cameras; ++c) {
     fs::create_directories(fs::path(out_dir) / ("cam" + std::to_string(c)), ec);
-    if (ec) throw InputError(out_dir, "--out", "cannot create camera folder: " + ec.message());
+    if (ec) {
+      throw InputError(out_dir, OptionName("RenderDataset::out_dir"),
+                       "cannot create camera folder: " + ec.message());
+    }
   }
   fs::create_directories(fs::path(out_dir) / "groundtruth", ec);
-  if (ec) throw InputError(out_dir, "--out", "cannot create groundtruth/: " + ec.message());
+  if (ec) {
+    throw InputError(out_dir, OptionName("RenderDataset::out_dir"),
+                     "cannot create groundtruth/: " + ec.message());
+  }
 }
 
 // Writes target.yaml and groundtruth/ (render_dataset.h); returns the number
@@ -158,10 +166,12 @@ long long WriteGroundTruth(const Scene& scene, const Trajectory& trajectory,
 
 void RenderOptions::Check() const {
   if (num_threads < 0 || num_threads > 256) {
-    throw InputError("", "--threads", "is " + std::to_string(num_threads) + "; expected 0..256");
+    throw InputError("", OptionName("RenderOptions::num_threads"),
+                     "is " + std::to_string(num_threads) + "; expected 0..256");
   }
   if (max_frames < 0) {
-    throw InputError("", "--frames", "is " + std::to_string(max_frames) + "; expected >= 0");
+    throw InputError("", OptionName("RenderOptions::max_frames"),
+                     "is " + std::to_string(max_frames) + "; expected >= 0");
   }
   if (png_compression < 0 || png_compression > 9) {
     throw InputError("", "png_compression", "expected 0..9");

@@ -10,135 +10,15 @@
 
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/io/target_yaml.h"
+#include "rigcal/io/yaml_reader.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
 namespace {
 
-std::string LineOf(const YAML::Node& node) {
-  const YAML::Mark mark = node.Mark();
-  return mark.line >= 0 ? " (line " + std::to_string(mark.line + 1) + ")" : "";
-}
-
-std::string Join(const std::vector<std::string>& keys) {
-  std::string out;
-  for (const auto& k : keys) out += (out.empty() ? "" : ", ") + k;
-  return out;
-}
-
-// Strict reader of one YAML mapping: every key must be in `allowed`.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, const std::string& source, const std::string& path,
-            const std::vector<std::string>& allowed)
-      : source_(source), path_(path) {
-    if (!node.IsMap()) {
-      throw InputError(source, path.empty() ? "(top level)" : path,
-                       "expected a mapping with keys " + Join(allowed) + LineOf(node));
-    }
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      const std::string key = entry.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        throw InputError(source, Field(key),
-                         "unknown key" + LineOf(entry.first) + "; accepted keys: " + Join(allowed));
-      }
-      if (!seen.insert(key).second) {
-        throw InputError(source, Field(key), "duplicate key" + LineOf(entry.first));
-      }
-      entries_[key] = entry.second;
-    }
-  }
-
-  std::string Field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  bool Has(const std::string& key) const { return entries_.count(key) > 0; }
-  YAML::Node Get(const std::string& key) const {
-    auto it = entries_.find(key);
-    if (it == entries_.end()) throw InputError(source_, Field(key), "missing key");
-    return it->second;
-  }
-
-  double Double(const std::string& key, double fallback, bool required = false) const {
-    if (!Has(key)) {
-      if (required) Get(key);
-      return fallback;
-    }
-    return ToDouble(Get(key), Field(key));
-  }
-  int64_t Int(const std::string& key, int64_t fallback, bool required = false) const {
-    if (!Has(key)) {
-      if (required) Get(key);
-      return fallback;
-    }
-    const YAML::Node node = Get(key);
-    if (!node.IsScalar()) throw InputError(source_, Field(key), "expected an integer" + LineOf(node));
-    try {
-      size_t used = 0;
-      const long long value = std::stoll(node.Scalar(), &used);
-      if (used != node.Scalar().size()) throw std::invalid_argument("");
-      return value;
-    } catch (const std::exception&) {
-      throw InputError(source_, Field(key), "is '" + node.Scalar() + "'; expected an integer" + LineOf(node));
-    }
-  }
-  std::string String(const std::string& key) const {
-    const YAML::Node node = Get(key);
-    if (!node.IsScalar()) throw InputError(source_, Field(key), "expected a text value" + LineOf(node));
-    return node.Scalar();
-  }
-  std::vector<double> List(const std::string& key, size_t size) const {
-    const YAML::Node node = Get(key);
-    if (!node.IsSequence() || node.size() != size) {
-      throw InputError(source_, Field(key),
-                       "expected a list of " + std::to_string(size) + " numbers" + LineOf(node));
-    }
-    std::vector<double> values;
-    for (size_t i = 0; i < size; ++i) {
-      values.push_back(ToDouble(node[i], Field(key) + "[" + std::to_string(i) + "]"));
-    }
-    return values;
-  }
-  // A list of integers (any length); empty when the key is absent.
-  std::vector<int> IntList(const std::string& key) const {
-    if (!Has(key)) return {};
-    const YAML::Node node = Get(key);
-    if (!node.IsSequence())
-      throw InputError(source_, Field(key), "expected a list of integers" + LineOf(node));
-    std::vector<int> values;
-    for (size_t i = 0; i < node.size(); ++i) {
-      const std::string field = Field(key) + "[" + std::to_string(i) + "]";
-      const double value = ToDouble(node[i], field);
-      if (value != std::floor(value) || std::abs(value) > 1e9) {
-        throw InputError(source_, field, "is '" + node[i].Scalar() + "'; expected an integer");
-      }
-      values.push_back(static_cast<int>(value));
-    }
-    return values;
-  }
-  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
-    if (!Has(key)) return fallback;
-    const std::vector<double> v = List(key, 3);
-    return Eigen::Vector3d(v[0], v[1], v[2]);
-  }
-
-  double ToDouble(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) throw InputError(source_, field, "expected a number" + LineOf(node));
-    try {
-      size_t used = 0;
-      const double value = std::stod(node.Scalar(), &used);
-      if (used != node.Scalar().size() || !std::isfinite(value)) throw std::invalid_argument("");
-      return value;
-    } catch (const std::exception&) {
-      throw InputError(source_, field, "is '" + node.Scalar() + "'; expected a finite number" + LineOf(node));
-    }
-  }
-
- private:
-  std::string source_;
-  std::string path_;
-  std::map<std::string, YAML::Node> entries_;
-};
+using yaml::LineOf;
+using yaml::StrictMap;
 
 // Rethrows an InputError with `file` (and a field prefix) when it has none.
 template <typename Fn>
@@ -155,7 +35,7 @@ auto WithContext(const std::string& file, const std::string& prefix, Fn&& fn) ->
 }
 
 Rigid3 ReadPose(const YAML::Node& node, const std::string& source, const std::string& field) {
-  MapReader pose(node, source, field, {"rotation", "translation"});
+  StrictMap pose(node, source, field, {"rotation", "translation"});
   const std::vector<double> r = pose.List("rotation", 3);
   const std::vector<double> t = pose.List("translation", 3);
   return Rigid3(ExpSO3(Eigen::Vector3d(r[0], r[1], r[2])), Eigen::Vector3d(t[0], t[1], t[2]));
@@ -167,7 +47,7 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
   return (std::filesystem::path(base_dir) / p).string();
 }
 
-void ReadCameras(const MapReader& top, const std::string& source, const std::string& base_dir,
+void ReadCameras(const StrictMap& top, const std::string& source, const std::string& base_dir,
                  Scene* scene) {
   const YAML::Node node = top.Get("camchain");
   std::string file = source;
@@ -206,7 +86,7 @@ void ReadCameras(const MapReader& top, const std::string& source, const std::str
   }
 }
 
-void ReadTargets(const MapReader& top, const std::string& source, const std::string& base_dir,
+void ReadTargets(const StrictMap& top, const std::string& source, const std::string& base_dir,
                  Scene* scene) {
   const YAML::Node node = top.Get("target");
   if (node.IsScalar()) {
@@ -224,7 +104,7 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
   std::map<int, SceneBoard> by_id;
   for (size_t i = 0; i < boards.size(); ++i) {
     const std::string field = "boards[" + std::to_string(i) + "]";
-    MapReader entry(boards[i], source, field,
+    StrictMap entry(boards[i], source, field,
                     {"id", "T_world_board", "flavour", "margin", "copies", "moved"});
     const int id = static_cast<int>(entry.Int("id", 0, true));
     const Board* board = scene->targets.FindBoardById(id);
@@ -273,7 +153,7 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
       }
     }
     if (entry.Has("moved")) {
-      MapReader moved(entry.Get("moved"), source, field + ".moved", {"from_frame", "T_world_board"});
+      StrictMap moved(entry.Get("moved"), source, field + ".moved", {"from_frame", "T_world_board"});
       sb.moved_from_frame = static_cast<int>(moved.Int("from_frame", 0, true));
       if (sb.moved_from_frame < 0) {
         throw InputError(source, field + ".moved.from_frame", "expected a frame index >= 0");
@@ -300,7 +180,7 @@ void ReadTargets(const MapReader& top, const std::string& source, const std::str
   scene->targets = TargetSet(printed);
 }
 
-void ReadPlanes(const MapReader& top, const std::string& source, Scene* scene) {
+void ReadPlanes(const StrictMap& top, const std::string& source, Scene* scene) {
   if (!top.Has("planes")) return;
   const YAML::Node planes = top.Get("planes");
   if (!planes.IsSequence()) {
@@ -309,7 +189,7 @@ void ReadPlanes(const MapReader& top, const std::string& source, Scene* scene) {
   std::set<int> ids;
   for (size_t i = 0; i < planes.size(); ++i) {
     const std::string field = "planes[" + std::to_string(i) + "]";
-    MapReader entry(planes[i], source, field, {"id", "T_world_plane", "size", "texture"});
+    StrictMap entry(planes[i], source, field, {"id", "T_world_plane", "size", "texture"});
     ScenePlane plane;
     const int64_t id = entry.Int("id", 0, true);
     if (id < 0 || id > 1000000)
@@ -330,7 +210,7 @@ void ReadPlanes(const MapReader& top, const std::string& source, Scene* scene) {
     plane.size = Eigen::Vector2d(size[0], size[1]);
     plane.texture.seed = MixSeed(scene->seed, 0x706c616eULL, static_cast<uint64_t>(plane.id));
     if (entry.Has("texture")) {
-      MapReader texture(entry.Get("texture"), source, field + ".texture",
+      StrictMap texture(entry.Get("texture"), source, field + ".texture",
                         {"seed", "cell_size", "levels", "split_probability"});
       PlaneTextureOptions& t = plane.texture;
       if (texture.Has("seed")) {
@@ -346,7 +226,7 @@ void ReadPlanes(const MapReader& top, const std::string& source, Scene* scene) {
   }
 }
 
-BoardVisibility ReadVisibility(const MapReader& t, const BoardVisibility& defaults) {
+BoardVisibility ReadVisibility(const StrictMap& t, const BoardVisibility& defaults) {
   BoardVisibility v = defaults;
   v.min_visible_fraction = t.Double("min_visible_fraction", v.min_visible_fraction);
   v.board_cameras = t.IntList("board_cameras");
@@ -355,7 +235,7 @@ BoardVisibility ReadVisibility(const MapReader& t, const BoardVisibility& defaul
 }
 
 void ReadSmooth(const YAML::Node& node, const std::string& source, Scene* scene) {
-  MapReader t(node, source, "trajectory",
+  StrictMap t(node, source, "trajectory",
               {"type", "num_frames", "start_time_ns", "frame_period_ns", "T_world_rig", "pivot",
                "rotation_amplitude", "rotation_period", "translation_amplitude",
                "translation_period", "rotation_step", "min_visible_fraction", "board_cameras",
@@ -388,7 +268,7 @@ void ReadSmooth(const YAML::Node& node, const std::string& source, Scene* scene)
   });
 }
 
-void ReadTrajectory(const MapReader& top, const std::string& source, const std::string& base_dir,
+void ReadTrajectory(const StrictMap& top, const std::string& source, const std::string& base_dir,
                     Scene* scene) {
   const YAML::Node node = top.Get("trajectory");
   if (!node.IsMap() || !node["type"]) {
@@ -396,7 +276,7 @@ void ReadTrajectory(const MapReader& top, const std::string& source, const std::
   }
   const std::string type = node["type"].IsScalar() ? node["type"].Scalar() : "";
   if (type == "listed") {
-    MapReader t(node, source, "trajectory", {"type", "poses"});
+    StrictMap t(node, source, "trajectory", {"type", "poses"});
     scene->trajectory_type = TrajectoryType::kListed;
     scene->listed = ReadPosesCsv(Resolve(base_dir, t.String("poses")));
     return;
@@ -409,7 +289,7 @@ void ReadTrajectory(const MapReader& top, const std::string& source, const std::
     throw InputError(source, "trajectory.type",
                      "is '" + type + "'; expected listed, sweep or smooth");
   }
-  MapReader t(
+  StrictMap t(
       node, source, "trajectory",
       {"type", "num_frames", "start_time_ns", "frame_period_ns", "T_world_rig", "pivot", "max_tilt",
        "max_roll", "translation_jitter", "rotation_step", "min_visible_fraction", "board_cameras",
@@ -439,9 +319,9 @@ void ReadTrajectory(const MapReader& top, const std::string& source, const std::
   });
 }
 
-void ReadImage(const MapReader& top, const std::string& source, Scene* scene) {
+void ReadImage(const StrictMap& top, const std::string& source, Scene* scene) {
   if (!top.Has("image")) return;
-  MapReader image(top.Get("image"), source, "image",
+  StrictMap image(top.Get("image"), source, "image",
                   {"blur_sigma", "noise_sigma", "vignetting", "exposure"});
   ImageEffects& e = scene->image;
   e.blur_sigma = image.Double("blur_sigma", e.blur_sigma);
@@ -455,15 +335,8 @@ void ReadImage(const MapReader& top, const std::string& source, Scene* scene) {
 
 Scene ParseSceneYaml(const std::string& yaml_text, const std::string& source_name,
                      const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source_name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                                          ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
-  if (!root || root.IsNull()) throw InputError(source_name, "", "the scene file is empty");
-  MapReader top(root, source_name, "",
+  const YAML::Node root = yaml::LoadYaml(yaml_text, source_name);
+  StrictMap top(root, source_name, "",
                 {"seed", "camchain", "target", "boards", "planes", "trajectory", "image"});
   Scene scene;
   scene.source = source_name;

@@ -61,7 +61,7 @@ std::string RigSection(const CalibrationReport& report, bool color) {
   out += "  edges (recommended model, s_t mm; * spanning tree, + joins the parts):";
   for (const RigEdgeReport& e : rig.edges) {
     out += Format(" %s-%s ", name(e.camera_a).c_str(), name(e.camera_b).c_str()) +
-           (e.model ? Format("%c %.3f%s%s", e.model, 1e3 * e.sigma_t_m, e.in_tree ? "*" : "",
+           (e.model ? Format("%s %.3f%s%s", ExtrinsicModelName(*e.model), 1e3 * e.sigma_t_m, e.in_tree ? "*" : "",
                              e.attaches ? "+" : "")
                     : std::string("none")) +
            ";";
@@ -122,13 +122,13 @@ std::string ConsoleSummary(const CalibrationReport& report, bool color, bool inc
                   "n");
     for (const ModelReport& m : p.models) {
       const internal::ModelFigures f = internal::FiguresOf(m);
-      const char* eq = m.model == 'A' ? "AX=B" : m.model == 'B' ? "AX=YB" : "AX=XB";
+      const char* eq = ExtrinsicModelEquation(m.model);
       std::string t = m.status == ModelStatus::kOk
                           ? Format("[%8.3f %8.3f %8.3f]", f.t_mm.x(), f.t_mm.y(), f.t_mm.z())
                           : std::string("-");
       const double s_rot = f.sigma_rot_deg.norm();
       const std::string status = Format("%-14s", ModelStatusName(m.status));
-      out += Format("  %c %-6s", m.model, eq) +
+      out += Format("  %s %-6s", ExtrinsicModelName(m.model), eq) +
              (IsBad(m.status) ? Paint(status, color, true) : status) +
              Format(" %26s %8s %8s %8s %8s/%-8s %7s %5d\n", t.c_str(), Num(f.xi_mm).c_str(),
                     Num(f.angle_deg, "%.4f").c_str(), Num(s_rot, "%.4f").c_str(),
@@ -147,7 +147,7 @@ std::string ConsoleSummary(const CalibrationReport& report, bool color, bool inc
       }
     }
     if (!p.board_copies.empty()) out += "  board copies " + p.board_copies + "\n";
-    out += p.recommended ? Format("  recommended: Model %c. ", p.recommended)
+    out += p.recommended ? Format("  recommended: Model %s. ", ExtrinsicModelName(*p.recommended))
                          : std::string("  no model can be recommended. ");
     out += p.recommendation + "\n";
     for (const std::string& n : p.notes) out += "  note: " + n + "\n";

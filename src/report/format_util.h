@@ -6,7 +6,7 @@
 #include <string>
 
 #include "rigcal/geometry/rigid3.h"
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal::internal {
 

@@ -99,7 +99,7 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
   for (const ModelReport& m : p.models) {
     const internal::ModelFigures f = internal::FiguresOf(m);
     const bool ok = m.status == ModelStatus::kOk;
-    const char* eq = m.model == 'A' ? "AX=B" : m.model == 'B' ? "AX=YB" : "AX=XB";
+    const char* eq = ExtrinsicModelEquation(m.model);
     std::string diag = m.reason;
     for (size_t k = 1; k < m.diagnosis.size(); ++k) {
       diag += (diag.empty() ? "" : "; ") + std::string("cause ") + std::to_string(k + 1) + ": " +
@@ -120,8 +120,8 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
     }
     const bool bad = m.status == ModelStatus::kInconsistent ||
                      m.status == ModelStatus::kUnobservable || m.status == ModelStatus::kFailed;
-    h += Format("<tr%s><td>%c (%s)</td><td%s>%s</td>",
-                p.recommended == m.model ? " class=\"rec\"" : "", m.model, eq,
+    h += Format("<tr%s><td>%s (%s)</td><td%s>%s</td>",
+                p.recommended == m.model ? " class=\"rec\"" : "", ExtrinsicModelName(m.model), eq,
                 bad ? " class=\"bad\"" : "", ModelStatusName(m.status));
     h += ok ? Format("<td>%.3f %.3f %.3f</td>", f.t_mm.x(), f.t_mm.y(), f.t_mm.z()) : "<td>-</td>";
     h += "<td>" + Num(f.xi_mm) + "</td><td>" + Num(f.angle_deg, "%.4f") + "</td>";
@@ -133,18 +133,18 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
          "</td><td>" + Num(f.chi2_per_dof, "%.2f") + "</td><td>" +
          std::to_string(m.num_measurements) + "</td><td>" + Escape(diag) + "</td></tr>\n";
     if (m.status != ModelStatus::kNotApplicable) {
-      labels.push_back(std::string("Model ") + m.model);
+      labels.push_back(std::string("Model ") + ExtrinsicModelName(m.model));
       sigmas[0].push_back(f.sigma_xi_est_mm);
       sigmas[1].push_back(f.sigma_xi_pred_mm);
     }
-    if (m.model == 'C') {
+    if (m.model == ExtrinsicModel::kC) {
       for (double t : m.theta) theta_deg.push_back(t * internal::kRadToDeg);
     }
   }
   h += "</table>\n";
   if (!p.board_copies.empty()) h += "<p class=\"note\">Board copies " + Escape(p.board_copies) + ".</p>\n";
   h += "<p class=\"rec\">";
-  h += p.recommended ? Format("Recommended: Model %c. ", p.recommended)
+  h += p.recommended ? Format("Recommended: Model %s. ", ExtrinsicModelName(*p.recommended))
                      : std::string("No model can be recommended. ");
   h += Escape(p.recommendation) + "</p>\n";
   for (const auto& n : p.notes) h += "<p class=\"note\">" + Escape(n) + "</p>\n";
@@ -285,7 +285,7 @@ std::string RigSection(const CalibrationReport& report) {
          Format("</td><td>%d</td><td>%d</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s"
                 "</td><td>%s</td></tr>\n",
                 e.covisible_frames, e.common_board_frames,
-                e.model ? std::string(1, e.model).c_str() : "none",
+                e.model ? ExtrinsicModelName(*e.model) : "none",
                 Num(1e3 * e.sigma_t_m, "%.4f").c_str(), Num(e.sigma_rot_deg, "%.5f").c_str(),
                 Num(1e3 * e.predicted_sigma_xi_m, "%.4f").c_str(), e.in_tree ? "yes" : "",
                 e.attaches ? "yes" : "");

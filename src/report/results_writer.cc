@@ -155,7 +155,7 @@ Json ModelJson(const ModelReport& m) {
   j["termination"] = e.termination;
   j["rejected"] = e.rejected;
   j["rejected_frames"] = m.rejected_frames;
-  if (m.model == 'B' && ok) {
+  if (m.model == ExtrinsicModel::kB && ok) {
     j["T_w_v"] = MatrixJson(e.T_w_v.ToMatrix());
     j["cov_w_v"] = MatrixJson(e.cov_w_v);
   }
@@ -221,7 +221,7 @@ Json RigJson(const CalibrationReport& report) {
   for (const RigEdgeReport& e : rig.edges) {
     edges.push_back({{"from", name(e.camera_a)},
                      {"to", name(e.camera_b)},
-                     {"model", e.model ? Json(std::string(1, e.model)) : Json(nullptr)},
+                     {"model", e.model ? Json(ExtrinsicModelName(*e.model)) : Json(nullptr)},
                      {"covisible_frames", e.covisible_frames},
                      {"common_board_frames", e.common_board_frames},
                      {"sigma_t_m", Number(e.sigma_t_m)},
@@ -255,12 +255,6 @@ Json RigJson(const CalibrationReport& report) {
 
 }  // namespace
 
-Rigid3 ToCnCnm1(const EstimationResult& estimate) { return estimate.T_a_b.Inverse(); }
-
-Matrix6d ToCnCnm1Covariance(const EstimationResult& estimate) {
-  return InverseCovariance(estimate.T_a_b, estimate.cov);
-}
-
 std::string ResultsJsonString(const CalibrationReport& report) {
   Json j;
   j["rigcal_results_version"] = 1;
@@ -279,9 +273,9 @@ std::string ResultsJsonString(const CalibrationReport& report) {
     pj["from"] = report.cameras.at(p.camera_a).name;
     pj["to"] = report.cameras.at(p.camera_b).name;
     Json models;
-    for (const ModelReport& m : p.models) models[std::string(1, m.model)] = ModelJson(m);
+    for (const ModelReport& m : p.models) models[ExtrinsicModelName(m.model)] = ModelJson(m);
     pj["models"] = models;
-    pj["recommended"] = p.recommended ? Json(std::string(1, p.recommended)) : Json(nullptr);
+    pj["recommended"] = p.recommended ? Json(ExtrinsicModelName(*p.recommended)) : Json(nullptr);
     pj["recommendation"] = p.recommendation;
     pj["notes"] = p.notes;
     if (!p.board_copies.empty()) pj["board_copies"] = p.board_copies;
@@ -325,16 +319,6 @@ Camchain CamchainFromReport(const CalibrationReport& report) {
   // Kalibr's chained form: T_cn_cnm1 = T_cn_ref * T_cnm1_ref^-1 (the reference is cam0).
   for (int i = 1; i < n; ++i) chain.cameras[i].T_cn_cnm1 = RigTransform(report, i, i - 1);
   return chain;
-}
-
-std::optional<Rigid3> RigTransform(const CalibrationReport& report, int to, int from) {
-  const RigReport& rig = report.rig;
-  if (to >= static_cast<int>(rig.cameras.size()) || from >= static_cast<int>(rig.cameras.size()) ||
-      !rig.cameras[to].connected || !rig.cameras[from].connected) {
-    return std::nullopt;
-  }
-  if (from == rig.reference_camera) return rig.cameras[to].T_cam_ref;
-  return rig.cameras[to].T_cam_ref * rig.cameras[from].T_cam_ref.Inverse();
 }
 
 std::string StereoFileString(const CalibrationReport& report, int pair_index) {
@@ -386,7 +370,7 @@ std::string StereoFileString(const CalibrationReport& report, int pair_index) {
   matrix("D2", D(b));
   matrix("R", T.RotationMatrix());
   matrix("T", T.translation);
-  out += std::string("model: ") + (from_rig ? std::string("rig") : std::string(1, m->model)) + "\n";
+  out += std::string("model: ") + (from_rig ? std::string("rig") : std::string(ExtrinsicModelName(m->model))) + "\n";
   return out;
 }
 

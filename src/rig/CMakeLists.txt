@@ -6,6 +6,6 @@ rigcal_add_library(rig
     rig_information.cc
     rig_initialization.cc
     rig_result.cc
-  DEPS rigcal_estimation rigcal_pose rigcal_detection rigcal_camera rigcal_board rigcal_geometry
-       rigcal_io rigcal_util Eigen3::Eigen Ceres::ceres)
+  DEPS rigcal_estimation rigcal_pose rigcal_data rigcal_camera rigcal_board rigcal_geometry
+       rigcal_util Eigen3::Eigen Ceres::ceres)
 target_include_directories(rigcal_rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -17,7 +17,7 @@
 
 #include "rig_problem.h"
 #include "rigcal/geometry/se3_manifold.h"
-#include "rigcal/io/dataset.h"
+#include "rigcal/data/dataset.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_cost.h"
 
 namespace rigcal {

@@ -5,7 +5,7 @@
 
 #include "rigcal/estimation/model_ax_b.h"
 #include "rigcal/estimation/model_ax_yb.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 
 namespace rigcal {
 namespace {

@@ -17,6 +17,7 @@
 
 #include "rigcal/util/cleanup.h"
 #include "rigcal/util/error.h"
+#include "rigcal/util/option_names.h"
 
 namespace rigcal {
 
@@ -79,7 +80,8 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
     ::close(fd);
     RemoveTemporary(tmp_path);
     throw InputError(path, "", std::string(what) + " (" + std::strerror(err) +
-                                   "); free disk space or choose another --out folder");
+                                   "); free disk space or choose another " + OptionName("WriteFilesAtomically::dir") +
+                                   " folder");
   };
   if (!WriteAll(fd, content)) fail("cannot write output file");
   if (::fsync(fd) != 0) fail("cannot flush output file");
@@ -89,7 +91,8 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
     const int err = errno;
     RemoveTemporary(tmp_path);
     throw InputError(path, "", std::string("cannot close output file (") + std::strerror(err) +
-                                   "); free disk space or choose another --out folder");
+                                   "); free disk space or choose another " + OptionName("WriteFilesAtomically::dir") +
+                                   " folder");
   }
   return tmp_path;
 }
@@ -234,7 +237,8 @@ bool CommitOutputSet(const std::string& dir,
       discard();
       throw InputError((folder / failed).string(), "",
                        std::string("cannot write output file (") + std::strerror(error) +
-                           "); free disk space or choose another --out folder");
+                           "); free disk space or choose another " + OptionName("WriteFilesAtomically::dir") +
+                           " folder");
     }
     if (ok) {
       SyncFolder(staging);

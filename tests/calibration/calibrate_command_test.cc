@@ -14,7 +14,7 @@
 #include "pose_test_util.h"
 #include "rigcal/cli/calibrate_command.h"
 #include "rigcal/cli/command.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/util/atomic_file.h"

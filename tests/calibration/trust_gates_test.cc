@@ -11,7 +11,7 @@
 #include "calibrate_test_util.h"
 #include "rigcal/cli/command.h"
 #include "rigcal/cli/detect_command.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/util/atomic_file.h"
 #include "trust_gates.h"

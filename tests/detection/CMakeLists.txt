@@ -14,7 +14,7 @@ rigcal_add_test(detection aprilgrid_detector_test SRCS aprilgrid_detector_test.c
   DEPS rigcal_detection rigcal_detection_testing rigcal_io)
 rigcal_add_test(detection checkerboard_detector_test SRCS checkerboard_detector_test.cc
   DEPS rigcal_detection rigcal_detection_testing rigcal_io)
-rigcal_add_test(detection observation_io_test SRCS observation_io_test.cc DEPS rigcal_detection)
+rigcal_add_test(detection observation_io_test SRCS observation_io_test.cc DEPS rigcal_io)
 rigcal_add_test(detection board_detector_test SRCS board_detector_test.cc
   DEPS rigcal_detection rigcal_detection_testing)
 

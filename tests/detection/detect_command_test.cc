@@ -9,7 +9,7 @@
 
 #include "detection_test_util.h"
 #include "rigcal/cli/command.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "testing/test_util.h"
 
 namespace rigcal {

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "rigcal/board/board.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 
 namespace rigcal::testing {
 

@@ -1,4 +1,4 @@
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 
 #include <gtest/gtest.h>
 

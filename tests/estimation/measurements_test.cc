@@ -1,5 +1,5 @@
 // MotionsFromPoses: motions and their (joint) covariances against sampling.
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 
 #include <gtest/gtest.h>
 

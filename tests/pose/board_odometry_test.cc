@@ -9,7 +9,7 @@
 #include "testing/test_util.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/pose/board_odometry.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 
 namespace rigcal {
 namespace {

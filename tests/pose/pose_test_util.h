@@ -6,7 +6,7 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/geometry/rigid3.h"
 #include "rigcal/util/random.h"
 

@@ -43,7 +43,7 @@ CalibrationReport MakeReport() {
   }
   PairReport p;
   ModelReport a;
-  a.model = 'A';
+  a.model = ExtrinsicModel::kA;
   a.status = ModelStatus::kOk;
   a.num_measurements = 12;
   a.estimate.status = EstimationStatus::kOk;
@@ -57,11 +57,11 @@ CalibrationReport MakeReport() {
   a.prediction.sigma_xi_norm = 0.6e-4;
   a.prediction.equation = "Eq. 21";
   ModelReport b;
-  b.model = 'B';
+  b.model = ExtrinsicModel::kB;
   b.status = ModelStatus::kNotApplicable;
   b.reason = "the cameras see the same board";
   ModelReport c;
-  c.model = 'C';
+  c.model = ExtrinsicModel::kC;
   c.status = ModelStatus::kUnobservable;
   c.num_measurements = 11;
   c.estimate.status = EstimationStatus::kUnobservable;
@@ -70,7 +70,7 @@ CalibrationReport MakeReport() {
   c.prediction.sigma_xi_norm = std::numeric_limits<double>::infinity();
   c.theta = {0.1, 0.5, 1.0};
   p.models = {a, b, c};
-  p.recommended = 'A';
+  p.recommended = ExtrinsicModel::kA;
   p.recommendation = "Model A has the lowest trustworthy sigma.";
   r.pairs.push_back(p);
   r.warnings.push_back("frame 17 only in cam0");

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/geometry/rigid3.h"
 
 namespace rigcal::testing {

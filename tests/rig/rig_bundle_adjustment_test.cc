@@ -13,7 +13,7 @@
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/geometry/se3_manifold.h"
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/pose/intrinsics_calibration.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_error.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"

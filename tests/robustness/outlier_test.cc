@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rigcal/cli/detect_command.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/io/dataset.h"

@@ -23,7 +23,7 @@
 
 #include "rigcal/cli/detect_command.h"
 #include "rigcal/detection/board_detector.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
 #include "robustness_util.h"

@@ -25,6 +25,7 @@
 #include "rigcal/render/scene.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/random.h"
+#include "rigcal/util/option_names.h"
 #include "robustness_util.h"
 #include "testing/test_util.h"
 
@@ -147,16 +148,18 @@ TEST(LongSequence, ModelCBudgetAndThreadCount) {
   ASSERT_EQ(one.pairs.size(), 1u);
   const Rigid3 truth = Sequence().scene.T_cam_rig[1].Inverse();  // T_cam0_cam1
   const PairReport& p = one.pairs[0];
-  ASSERT_EQ(p.recommended, 'A');
-  const ModelReport* a = p.Model('A');
+  ASSERT_EQ(p.recommended, ExtrinsicModel::kA);
+  const ModelReport* a = p.Model(ExtrinsicModel::kA);
   EXPECT_LT(1e3 * (a->estimate.T_a_b.translation - truth.translation).norm(), 0.3);
-  const ModelReport* c = p.Model('C');
+  const ModelReport* c = p.Model(ExtrinsicModel::kC);
   ASSERT_EQ(c->status, ModelStatus::kOk) << c->reason;
   EXPECT_EQ(c->frames_available, 200);
   EXPECT_EQ(c->frames_used, 100);
   EXPECT_EQ(c->num_measurements, 99);
   EXPECT_TRUE(Contains(c->frame_selection, "100 of 200 frames")) << c->frame_selection;
-  EXPECT_TRUE(Contains(c->frame_selection, "--model-c-max-frames")) << c->frame_selection;
+  // The budget's option, named as the caller names it (the CLI: --model-c-max-frames).
+  EXPECT_TRUE(Contains(c->frame_selection, OptionName("BoardOdometryOptions::max_frames") + " 100"))
+      << c->frame_selection;
   const double c_err_mm = 1e3 * (c->estimate.T_a_b.translation - truth.translation).norm();
   const double c_sigma_mm = 1e3 * std::sqrt(c->estimate.cov.bottomRightCorner<3, 3>().trace());
   EXPECT_LT(c_err_mm, 4.0 * c_sigma_mm);
@@ -166,11 +169,11 @@ TEST(LongSequence, ModelCBudgetAndThreadCount) {
   for (size_t m = 0; m < p.models.size(); ++m) {
     const ModelReport& x = p.models[m];
     const ModelReport& y = two.pairs[0].models[m];
-    ASSERT_EQ(x.status, y.status) << x.model;
+    ASSERT_EQ(x.status, y.status) << ExtrinsicModelName(x.model);
     if (x.status != ModelStatus::kOk) continue;
-    EXPECT_EQ(x.estimate.T_a_b.translation, y.estimate.T_a_b.translation) << x.model;
-    EXPECT_EQ(x.estimate.T_a_b.rotation.coeffs(), y.estimate.T_a_b.rotation.coeffs()) << x.model;
-    EXPECT_EQ(x.estimate.cov, y.estimate.cov) << x.model;
+    EXPECT_EQ(x.estimate.T_a_b.translation, y.estimate.T_a_b.translation) << ExtrinsicModelName(x.model);
+    EXPECT_EQ(x.estimate.T_a_b.rotation.coeffs(), y.estimate.T_a_b.rotation.coeffs()) << ExtrinsicModelName(x.model);
+    EXPECT_EQ(x.estimate.cov, y.estimate.cov) << ExtrinsicModelName(x.model);
   }
   for (size_t i = 0; i < one.cameras.size(); ++i) {
     EXPECT_EQ(one.cameras[i].reprojection_rms_px, two.cameras[i].reprojection_rms_px);
@@ -201,9 +204,10 @@ TEST(LongSequence, TwoThousandFramesStayUnderOneGigabyte) {
       const CalibrationReport report = Calibrate(input, options);
       rusage usage{};
       getrusage(RUSAGE_SELF, &usage);
-      std::fprintf(stderr, "2000 frames: peak RSS %.0f MB, recommended %c\n",
-                   usage.ru_maxrss / 1024.0, report.pairs[0].recommended);
-      code = trajectory.NumFrames() == 2000 && report.pairs[0].recommended == 'A'
+      std::fprintf(stderr, "2000 frames: peak RSS %.0f MB, recommended %s\n",
+                   usage.ru_maxrss / 1024.0,
+                   report.pairs[0].recommended ? ExtrinsicModelName(*report.pairs[0].recommended) : "none");
+      code = trajectory.NumFrames() == 2000 && report.pairs[0].recommended == ExtrinsicModel::kA
                  ? (usage.ru_maxrss < 1024L * 1024L ? 0 : 1)
                  : 3;
     } catch (const std::exception& e) {

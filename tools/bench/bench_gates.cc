@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
       const double ratio = mr.consistency.chi2 / mr.consistency.threshold;
       chi2_ratio_max[m] = std::max(chi2_ratio_max[m], ratio);
       char buf[64];
-      std::snprintf(buf, sizeof(buf), " %c chi2/threshold %.2f", mr.model, ratio);
+      std::snprintf(buf, sizeof(buf), " %s chi2/threshold %.2f", ExtrinsicModelName(mr.model), ratio);
       line += buf;
     }
     if (const ModelReport* rec = p.Recommended()) {

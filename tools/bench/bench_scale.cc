@@ -174,7 +174,7 @@ Row RunRigcal(const std::vector<CameraObservations>& obs, const Scene& scene, bo
   r.total_s = Seconds(t0);
   r.intrinsics_s = report.times.intrinsics_s;
   r.extrinsics_s = report.times.extrinsics_s;
-  const ModelReport* c = report.pairs.empty() ? nullptr : report.pairs[0].Model('C');
+  const ModelReport* c = report.pairs.empty() ? nullptr : report.pairs[0].Model(ExtrinsicModel::kC);
   if (c != nullptr && c->status == ModelStatus::kOk) {
     Row e;
     ErrorAgainst(c->estimate.T_a_b, scene.T_cam_rig[1].Inverse(), &e);
@@ -185,7 +185,7 @@ Row RunRigcal(const std::vector<CameraObservations>& obs, const Scene& scene, bo
   const ModelReport* m = report.pairs.empty() ? nullptr : report.pairs[0].Recommended();
   if (m == nullptr) return r;
   r.ok = true;
-  r.model = std::string(1, m->model);
+  r.model = ExtrinsicModelName(m->model);
   ErrorAgainst(m->estimate.T_a_b, scene.T_cam_rig[1].Inverse(), &r);
   r.sigma_t_mm = 1e3 * std::sqrt(m->estimate.cov.bottomRightCorner<3, 3>().trace());
   return r;

@@ -11,7 +11,7 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/calibration/calibrate.h"
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/report/console_summary.h"
 #include "rigcal/report/html_report.h"
 #include "rigcal/report/results_writer.h"

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "rigcal/detection/observation_io.h"
+#include "rigcal/io/observation_io.h"
 #include "rigcal/util/error.h"
 
 namespace {

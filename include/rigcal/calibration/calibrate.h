@@ -25,14 +25,14 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/estimation/estimator_options.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/pose/board_odometry.h"
 #include "rigcal/pose/board_pose.h"
 #include "rigcal/pose/intrinsics_calibration.h"
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal {
 
@@ -42,8 +42,9 @@ enum class OdometrySource {
   kBoard,   // board odometry only (a camera that sees no board is an input error)
   kVisual,  // visual odometry for every camera that sees a board in fewer than 3 frames
 };
-// "auto", "board", "visual".
+// "auto", "board", "visual", and back (nullopt for any other text).
 const char* OdometrySourceName(OdometrySource source);
+std::optional<OdometrySource> ParseOdometrySource(const std::string& name);
 
 // How a board id that two cameras see in the same frames is read (--board-copies).
 enum class BoardCopies {
@@ -54,14 +55,15 @@ enum class BoardCopies {
   kPerCamera,  // each camera sees its own print: a board id seen by both cameras of a pair
                // is two boards (Model A does not apply, Model B does)
 };
-// "auto", "shared", "per-camera".
+// "auto", "shared", "per-camera", and back (nullopt for any other text).
 const char* BoardCopiesName(BoardCopies copies);
+std::optional<BoardCopies> ParseBoardCopies(const std::string& name);
 
 struct CalibrateOptions {
-  // 0: every applicable model, recommendation by the numbers (auto).
-  // 'A', 'B' or 'C': estimate every applicable model, but recommend (and
-  // write to camchain.yaml) only this one.
-  char model = 0;
+  // None: every applicable model, recommendation by the numbers (auto).
+  // A model: estimate every applicable model, but recommend (and write to
+  // camchain.yaml) only this one.
+  std::optional<ExtrinsicModel> model;
   // Camera model per camera: one entry applies to all cameras. Ignored for
   // cameras whose intrinsics are given.
   std::vector<CameraModelId> camera_models = {CameraModelId::kPinholeRadtan};

@@ -24,7 +24,7 @@ std::string KalibrDistortionModelName(CameraModelId model_id);
 
 // Parses a CLI model name (`--models`): "pinhole-radtan", "pinhole-equi" or
 // "pinhole-equidistant" (case-sensitive, as Kalibr). Throws InputError naming
-// `file` and `field` (either may be empty, e.g. "" and "--models") and listing
+// `file` and `field` (either may be empty) and listing
 // the accepted names when `name` is none of them.
 CameraModelId ParseCameraModelName(const std::string& name, const std::string& file = "",
                                    const std::string& field = "camera model");

@@ -12,7 +12,7 @@
 #include "rigcal/board/board.h"
 #include "rigcal/detection/aprilgrid_detector.h"
 #include "rigcal/detection/checkerboard_detector.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 
 namespace rigcal {
 

@@ -27,7 +27,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "rigcal/board/board.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 
 namespace rigcal {
 

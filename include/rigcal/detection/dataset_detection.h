@@ -8,8 +8,8 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/detection/board_detector.h"
-#include "rigcal/detection/observation.h"
-#include "rigcal/io/dataset.h"
+#include "rigcal/data/observation.h"
+#include "rigcal/data/dataset.h"
 
 namespace rigcal {
 

@@ -3,7 +3,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 
 namespace rigcal {
 

@@ -51,7 +51,7 @@
 
 #include "rigcal/estimation/estimation_result.h"
 #include "rigcal/estimation/estimator_options.h"
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 
 namespace rigcal {
 

@@ -4,7 +4,7 @@
 // With P(f) = T_board_cam(f) (the camera's pose in the board frame at frame f,
 // the paper's P_wa), the motion from frame `from` to frame `to` is
 //   M_c'c = P(from)^-1 P(to) = T_cam(from)_cam(to)
-// (camera at `to` expressed in the camera at `from`, estimation/measurements.h).
+// (camera at `to` expressed in the camera at `from`, data/measurements.h).
 // Covariance (left perturbation [omega; v], rad and m): with P = Exp(n_P) P^,
 //   n_M = Ad(P^(from)^-1) (n_P(to) - n_P(from)),
 // so motions sharing a frame are correlated. The joint 6K x 6K covariance of a
@@ -22,11 +22,12 @@
 // each other (their intrinsics are calibrated from their own images).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 #include "rigcal/pose/board_pose.h"
 
 namespace rigcal {
@@ -40,8 +41,9 @@ enum class MotionPairSelection {
   // analysis (Sec. IV) is that large theta makes Model C accurate.
   kLargeRotation,
 };
-// "consecutive", "large-rotation".
+// "consecutive", "large-rotation", and back (nullopt for any other text).
 const char* MotionPairSelectionName(MotionPairSelection selection);
+std::optional<MotionPairSelection> ParseMotionPairSelection(const std::string& name);
 
 struct BoardOdometryOptions {
   MotionPairSelection selection = MotionPairSelection::kConsecutive;

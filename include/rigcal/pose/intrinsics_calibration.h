@@ -24,7 +24,7 @@
 #include <Eigen/Core>
 
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/pose/board_pose.h"
 
 namespace rigcal {

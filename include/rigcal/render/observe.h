@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/render/scene.h"
 #include "rigcal/render/trajectory.h"
 

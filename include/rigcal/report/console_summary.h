@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal {
 

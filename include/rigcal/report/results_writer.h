@@ -20,7 +20,7 @@
 #include <string>
 
 #include "rigcal/io/camchain_yaml.h"
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
 
 namespace rigcal {
 
@@ -32,17 +32,10 @@ std::string ResultsJsonString(const CalibrationReport& report);
 // the cameras that see a board in the same frames.
 Camchain CamchainFromReport(const CalibrationReport& report);
 
-// The rig's transform mapping camera `from` into camera `to`, when both are connected.
-std::optional<Rigid3> RigTransform(const CalibrationReport& report, int to, int from);
-
 // OpenCV-style stereo calibration of pair `pair_index` (cameras a -> b):
 // R and T map camera a's points into camera b (T_cn_cnm1), as
 // cv::stereoCalibrate: the pair's recommended model with two cameras, the rig's transform
 // with three or more. Throws CheckError when there is none.
 std::string StereoFileString(const CalibrationReport& report, int pair_index);
-
-// T_cn_cnm1 and its covariance from an estimator's T_a_b and covariance.
-Rigid3 ToCnCnm1(const EstimationResult& estimate);
-Matrix6d ToCnCnm1Covariance(const EstimationResult& estimate);
 
 }  // namespace rigcal

@@ -37,7 +37,7 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/estimation/estimation_result.h"
 #include "rigcal/geometry/rigid3.h"
 #include "rigcal/pose/board_pose.h"

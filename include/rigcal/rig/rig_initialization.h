@@ -11,7 +11,7 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/camera/camera.h"
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 #include "rigcal/pose/board_pose.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
 

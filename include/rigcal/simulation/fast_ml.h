@@ -22,7 +22,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 #include "rigcal/geometry/rigid3.h"
 
 namespace rigcal {

@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 #include "rigcal/simulation/fast_ml.h"
 #include "rigcal/simulation/paper_scenario.h"
 

@@ -31,7 +31,7 @@
 
 #include <vector>
 
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 #include "rigcal/geometry/rigid3.h"
 #include "rigcal/util/random.h"
 

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 #include "rigcal/geometry/rigid3.h"
 
 namespace rigcal {

@@ -1,6 +1,5 @@
-// Ceres cost functor for the reprojection of a board corner into camera k of a rig, through a
-// chain of 1 to 3 rigid transforms, header-only and templated on the camera model
-// (camera_models.h), so distortion has one implementation in rigcal.
+// The reprojection of a board corner into camera k of a rig, for Ceres: rigcal's reprojection
+// functor (camera/reprojection_error.h) with a chain of 1 to 3 rigid transforms.
 //
 // Residual (2-vector, dimensionless: pixels divided by sigma_px):
 //   r = ( Model::Project(intrinsics, T_1 * ... * T_n * point_in_board) - pixel ) / sigma_px
@@ -24,82 +23,11 @@
 // the step.
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-#include <ceres/autodiff_cost_function.h>
+#include "rigcal/camera/reprojection_error.h"
 
 namespace rigcal {
 
 template <typename CameraModel, int kNumTransforms>
-class RigReprojectionError {
-  static_assert(kNumTransforms >= 1 && kNumTransforms <= 3, "1 to 3 transforms");
-
- public:
-  static constexpr int kNumIntrinsics = CameraModel::kNumParams;
-
-  // `pixel`: the detected corner (pixels, OpenCV convention); `point_in_board`: the corner in
-  // the board frame (metres); `sigma_px` > 0 scales the residual.
-  RigReprojectionError(const Eigen::Vector2d& pixel, const Eigen::Vector3d& point_in_board,
-                       double sigma_px = 1.0)
-      : pixel_(pixel), point_in_board_(point_in_board), inv_sigma_(1.0 / sigma_px) {}
-
-  template <typename T>
-  bool operator()(const T* intrinsics, const T* t1, T* residuals) const {
-    return Residual(intrinsics, Apply(t1, Point<T>()), residuals);
-  }
-  template <typename T>
-  bool operator()(const T* intrinsics, const T* t1, const T* t2, T* residuals) const {
-    return Residual(intrinsics, Apply(t1, Apply(t2, Point<T>())), residuals);
-  }
-  template <typename T>
-  bool operator()(const T* intrinsics, const T* t1, const T* t2, const T* t3,
-                  T* residuals) const {
-    return Residual(intrinsics, Apply(t1, Apply(t2, Apply(t3, Point<T>()))),
-                    residuals);
-  }
-
-  // The autodiff cost function (residual 2, blocks kNumIntrinsics and kNumTransforms x 7).
-  static ceres::CostFunction* Create(const Eigen::Vector2d& pixel,
-                                     const Eigen::Vector3d& point_in_board,
-                                     double sigma_px = 1.0) {
-    auto* functor = new RigReprojectionError(pixel, point_in_board, sigma_px);
-    if constexpr (kNumTransforms == 1) {
-      return new ceres::AutoDiffCostFunction<RigReprojectionError, 2, kNumIntrinsics, 7>(functor);
-    } else if constexpr (kNumTransforms == 2) {
-      return new ceres::AutoDiffCostFunction<RigReprojectionError, 2, kNumIntrinsics, 7, 7>(
-          functor);
-    } else {
-      return new ceres::AutoDiffCostFunction<RigReprojectionError, 2, kNumIntrinsics, 7, 7, 7>(
-          functor);
-    }
-  }
-
- private:
-  template <typename T>
-  Eigen::Matrix<T, 3, 1> Point() const {
-    return point_in_board_.cast<T>();
-  }
-
-  // T * p for T stored as [qx, qy, qz, qw, tx, ty, tz].
-  template <typename T>
-  static Eigen::Matrix<T, 3, 1> Apply(const T* transform, const Eigen::Matrix<T, 3, 1>& p) {
-    const Eigen::Quaternion<T> q(transform[3], transform[0], transform[1], transform[2]);
-    return q * p + Eigen::Matrix<T, 3, 1>(transform[4], transform[5], transform[6]);
-  }
-
-  template <typename T>
-  bool Residual(const T* intrinsics, const Eigen::Matrix<T, 3, 1>& point_in_cam,
-                T* residuals) const {
-    T projected[2];
-    if (!CameraModel::Project(intrinsics, point_in_cam.data(), projected)) return false;
-    residuals[0] = (projected[0] - T(pixel_.x())) * T(inv_sigma_);
-    residuals[1] = (projected[1] - T(pixel_.y())) * T(inv_sigma_);
-    return true;
-  }
-
-  Eigen::Vector2d pixel_;
-  Eigen::Vector3d point_in_board_;
-  double inv_sigma_;
-};
+using RigReprojectionError = ReprojectionError<CameraModel, kNumTransforms>;
 
 }  // namespace rigcal

@@ -1,14 +1,14 @@
 // Frame synchronisation across cameras by frame id (the image stem,
 // README, "Conventions"), and pairing of two cameras' board poses by frame for the
-// estimators (estimation/measurements.h).
+// estimators (data/measurements.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "rigcal/detection/observation.h"
-#include "rigcal/estimation/measurements.h"
-#include "rigcal/pose/board_pose.h"
+#include "rigcal/data/observation.h"
+#include "rigcal/data/measurements.h"
+#include "rigcal/data/board_pose.h"
 
 namespace rigcal {
 

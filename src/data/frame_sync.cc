@@ -1,17 +1,13 @@
-#include "rigcal/pose/frame_sync.h"
+#include "rigcal/data/frame_sync.h"
 
 #include <algorithm>
 #include <map>
 #include <sstream>
 
-#include "rigcal/io/dataset.h"
+#include "rigcal/data/dataset.h"
 
 namespace rigcal {
 namespace {
-
-struct NaturalLessFn {
-  bool operator()(const std::string& a, const std::string& b) const { return NaturalLess(a, b); }
-};
 
 std::string ListIds(const std::vector<std::string>& ids, int max_listed) {
   std::ostringstream s;
@@ -86,7 +82,7 @@ std::string FrameSynchronization::Report(int max_listed) const {
 FrameSynchronization SynchronizeFrames(const std::vector<CameraObservations>& cameras) {
   FrameSynchronization sync;
   const int num_cameras = static_cast<int>(cameras.size());
-  std::map<std::string, std::vector<int>, NaturalLessFn> index;
+  std::map<std::string, std::vector<int>, NaturalOrder> index;
   for (int c = 0; c < num_cameras; ++c) {
     sync.camera_names.push_back(cameras[c].camera_name);
     for (size_t i = 0; i < cameras[c].frames.size(); ++i) {

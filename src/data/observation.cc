@@ -1,4 +1,4 @@
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 
 namespace rigcal {
 

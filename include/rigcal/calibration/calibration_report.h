@@ -9,6 +9,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 
 #include "rigcal/camera/camera.h"
 #include "rigcal/estimation/estimation_result.h"
+#include "rigcal/estimation/extrinsic_model.h"
 #include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/uncertainty/table1_prediction.h"
 
@@ -56,7 +58,7 @@ struct ConsistencyTest {
 };
 
 struct ModelReport {
-  char model = 'A';  // 'A' (AX=B), 'B' (AX=YB) or 'C' (AX=XB)
+  ExtrinsicModel model = ExtrinsicModel::kA;
   ModelStatus status = ModelStatus::kNotApplicable;
   std::string reason;          // why not applicable / unobservable / failed; empty when ok
   EstimationResult estimate;   // valid unless kNotApplicable
@@ -157,7 +159,7 @@ struct PairReport {
   int camera_a = 0;  // the lower camera index (cam(n-1) for a consecutive pair)
   int camera_b = 1;  // the higher one
   std::vector<ModelReport> models;  // A, B, C in that order
-  char recommended = 0;             // 'A', 'B', 'C', or 0 when no model is usable
+  std::optional<ExtrinsicModel> recommended;  // none when no model is usable
   // Set when each camera sees its own print of one board (same tag ids): camera b's copy
   // was treated as a separate board and Model B solved; says how that was decided.
   std::string board_copies;
@@ -167,8 +169,8 @@ struct PairReport {
   // Where Table I and the estimator's sigma part by more than 2x, and why.
   std::vector<std::string> notes;
 
-  const ModelReport* Model(char m) const;
-  const ModelReport* Recommended() const { return recommended ? Model(recommended) : nullptr; }
+  const ModelReport* Model(ExtrinsicModel m) const;
+  const ModelReport* Recommended() const { return recommended ? Model(*recommended) : nullptr; }
 };
 
 struct StageTimes {
@@ -182,7 +184,7 @@ struct StageTimes {
 struct RigEdgeReport {
   int camera_a = 0, camera_b = 0;  // a < b
   int pair = -1;                   // index into CalibrationReport::pairs
-  char model = 0;                  // the pair's recommended model; 0: none (no edge)
+  std::optional<ExtrinsicModel> model;  // the pair's recommended model; none: no edge
   // Frames in which both cameras see a board (any), and a common board.
   int covisible_frames = 0;
   int common_board_frames = 0;
@@ -257,5 +259,12 @@ struct CalibrationReport {
   // intrinsics are unobservable, pairs without a usable model. Empty when all is well.
   std::vector<std::string> Refusals() const;
 };
+
+// The rig's transform mapping camera `from` into camera `to`, when both are connected.
+std::optional<Rigid3> RigTransform(const CalibrationReport& report, int to, int from);
+
+// T_cn_cnm1 and its covariance from an estimator's T_a_b and covariance.
+Rigid3 ToCnCnm1(const EstimationResult& estimate);
+Matrix6d ToCnCnm1Covariance(const EstimationResult& estimate);
 
 }  // namespace rigcal

@@ -1,4 +1,4 @@
-#include "yaml_util.h"
+#include "rigcal/io/yaml_reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,9 @@
 #include <set>
 
 #include "rigcal/util/error.h"
+#include "rigcal/util/atomic_file.h"
 
-namespace rigcal::io_internal {
+namespace rigcal::yaml {
 namespace {
 
 std::string Describe(const YAML::Node& node) {
@@ -49,6 +50,20 @@ YAML::Node LoadYaml(const std::string& text, const std::string& source) {
     throw InputError(source, "", "the file is empty; expected a YAML mapping");
   }
   return root;
+}
+
+YAML::Node LoadYamlFile(const std::string& path, bool allow_empty) {
+  const std::string text = ReadFileToString(path);
+  if (allow_empty) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::Exception&) {
+      return LoadYaml(text, path);  // the same syntax error message
+    }
+    if (!root.IsDefined() || root.IsNull()) return YAML::Node(YAML::NodeType::Null);
+  }
+  return LoadYaml(text, path);
 }
 
 std::string LineOf(const YAML::Node& node) {
@@ -95,6 +110,24 @@ int ReadInt(const YAML::Node& node, const std::string& source, const std::string
   }
 }
 
+long long ReadInt64(const YAML::Node& node, const std::string& source, const std::string& field,
+                    const std::string& expected) {
+  if (!node.IsScalar()) ThrowWrongType(node, source, field, expected);
+  try {
+    return node.as<long long>();
+  } catch (const YAML::Exception&) {
+    ThrowWrongType(node, source, field, expected);
+  }
+}
+
+bool ReadBool(const YAML::Node& node, const std::string& source, const std::string& field) {
+  bool value = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+    ThrowWrongType(node, source, field, "true or false");
+  }
+  return value;
+}
+
 double ReadDouble(const YAML::Node& node, const std::string& source, const std::string& field,
                   const std::string& expected) {
   if (!node.IsScalar()) ThrowWrongType(node, source, field, expected);
@@ -131,6 +164,70 @@ std::vector<double> ReadDoubleList(const YAML::Node& node, const std::string& so
   return values;
 }
 
+StrictMap::StrictMap(const YAML::Node& node, const std::string& source, const std::string& path,
+                     const std::vector<std::string>& allowed)
+    : source_(source), path_(path) {
+  const std::string expected = "a mapping with keys " + JoinKeys(allowed);
+  if (!node.IsMap()) ThrowWrongType(node, source, path.empty() ? "(top level)" : path, expected);
+  for (const MapEntry& entry : ReadMapping(node, source, path, expected)) {
+    if (std::find(allowed.begin(), allowed.end(), entry.key) == allowed.end()) {
+      throw InputError(source, Field(entry.key),
+                       "unknown key" + LineOf(entry.key_node) + "; accepted keys: " +
+                           JoinKeys(allowed));
+    }
+    entries_[entry.key] = entry.value;
+  }
+}
+
+std::string StrictMap::Field(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+bool StrictMap::Has(const std::string& key) const { return entries_.count(key) > 0; }
+
+YAML::Node StrictMap::Get(const std::string& key) const {
+  auto it = entries_.find(key);
+  if (it == entries_.end()) throw InputError(source_, Field(key), "missing key");
+  return it->second;
+}
+
+double StrictMap::Double(const std::string& key, double fallback, bool required) const {
+  if (!Has(key) && !required) return fallback;
+  return ReadDouble(Get(key), source_, Field(key), "a finite number");
+}
+
+long long StrictMap::Int(const std::string& key, long long fallback, bool required) const {
+  if (!Has(key) && !required) return fallback;
+  return ReadInt64(Get(key), source_, Field(key), "an integer");
+}
+
+std::string StrictMap::String(const std::string& key) const {
+  return ReadString(Get(key), source_, Field(key), "a text value");
+}
+
+std::vector<double> StrictMap::List(const std::string& key, size_t size) const {
+  return ReadDoubleList(Get(key), source_, Field(key), size,
+                        "a list of " + std::to_string(size) + " numbers");
+}
+
+std::vector<int> StrictMap::IntList(const std::string& key) const {
+  if (!Has(key)) return {};
+  const YAML::Node node = Get(key);
+  if (!node.IsSequence()) ThrowWrongType(node, source_, Field(key), "a list of integers");
+  std::vector<int> values;
+  for (size_t i = 0; i < node.size(); ++i) {
+    values.push_back(ReadInt(node[i], source_, Field(key) + "[" + std::to_string(i) + "]",
+                             "an integer"));
+  }
+  return values;
+}
+
+Eigen::Vector3d StrictMap::Vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
+  if (!Has(key)) return fallback;
+  const std::vector<double> v = List(key, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
 std::string FormatDouble(double value) {
   RIGCAL_CHECK(std::isfinite(value)) << "cannot write non-finite value " << value;
   char buffer[64];
@@ -160,4 +257,4 @@ std::string FormatDouble(double value) {
   return text;
 }
 
-}  // namespace rigcal::io_internal
+}  // namespace rigcal::yaml

@@ -1,4 +1,4 @@
-#include "rigcal/estimation/measurements.h"
+#include "rigcal/data/measurements.h"
 
 #include "rigcal/geometry/covariance_propagation.h"
 

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "rigcal/detection/observation.h"
+#include "rigcal/data/observation.h"
 
 namespace rigcal {
 

@@ -1,4 +1,6 @@
-#include "rigcal/report/calibration_report.h"
+#include "rigcal/calibration/calibration_report.h"
+
+#include "rigcal/geometry/covariance_propagation.h"
 
 namespace rigcal {
 
@@ -34,7 +36,7 @@ const char* IntrinsicsStatusName(IntrinsicsStatus status) {
   return "failed";
 }
 
-const ModelReport* PairReport::Model(char m) const {
+const ModelReport* PairReport::Model(ExtrinsicModel m) const {
   for (const ModelReport& r : models) {
     if (r.model == m) return &r;
   }
@@ -96,7 +98,7 @@ std::vector<std::string> CalibrationReport::Refusals() const {
     bool any = false;
     for (const ModelReport& m : p.models) {
       if (m.status == ModelStatus::kNotApplicable) continue;
-      s += std::string(any ? "," : "") + " Model " + m.model + " " + ModelStatusName(m.status);
+      s += std::string(any ? "," : "") + " Model " + ExtrinsicModelName(m.model) + " " + ModelStatusName(m.status);
       any = true;
       if (cause.empty()) cause = m.diagnosis.empty() ? m.reason : m.diagnosis.front();
     }
@@ -105,6 +107,22 @@ std::vector<std::string> CalibrationReport::Refusals() const {
   }
   if (pairs.empty() && cameras.size() > 1) why.push_back("no camera pair was calibrated");
   return why;
+}
+
+Rigid3 ToCnCnm1(const EstimationResult& estimate) { return estimate.T_a_b.Inverse(); }
+
+Matrix6d ToCnCnm1Covariance(const EstimationResult& estimate) {
+  return InverseCovariance(estimate.T_a_b, estimate.cov);
+}
+
+std::optional<Rigid3> RigTransform(const CalibrationReport& report, int to, int from) {
+  const RigReport& rig = report.rig;
+  if (to >= static_cast<int>(rig.cameras.size()) || from >= static_cast<int>(rig.cameras.size()) ||
+      !rig.cameras[to].connected || !rig.cameras[from].connected) {
+    return std::nullopt;
+  }
+  if (from == rig.reference_camera) return rig.cameras[to].T_cam_ref;
+  return rig.cameras[to].T_cam_ref * rig.cameras[from].T_cam_ref.Inverse();
 }
 
 }  // namespace rigcal

@@ -1,0 +1,2 @@
+add_subdirectory(low)
+add_subdirectory(high)

@@ -1,0 +1,1 @@
+rigcal_add_library(low SRCS low.cc DEPS rigcal_high_extra)
