@@ -11,11 +11,13 @@
 #                poses, a dataset's cameras and frames, frame ids and their order
 #   io           files: target.yaml, camchain.yaml, observation CSVs, dataset discovery
 #   estimation   Models A, B, C on poses and covariances (no OpenCV)
+#   rig          pixel-level Models A/B: the N-camera rig bundle adjustment, on the
+#                board poses its caller computed once per camera (no OpenCV)
 #   uncertainty  the paper's Table I predictions
 #   render       synthetic datasets with ground truth
 #   detection    board detectors on images and datasets
-#   pose         board poses with covariance, intrinsics calibration, board odometry
-#   rig          pixel-level Models A/B: the N-camera rig bundle adjustment
+#   pose         board poses with covariance, intrinsics calibration, board odometry,
+#                the rig's pose-level start (rig_initialization.h)
 #   odometry     feature-based monocular visual odometry
 #   simulation   the paper's Monte Carlo
 #   calibration  the calibrate pipeline and its result (CalibrationReport)
@@ -28,11 +30,11 @@ add_subdirectory(board)
 add_subdirectory(data)
 add_subdirectory(io)
 add_subdirectory(estimation)
+add_subdirectory(rig)
 add_subdirectory(uncertainty)
 add_subdirectory(render)
 add_subdirectory(detection)
 add_subdirectory(pose)
-add_subdirectory(rig)
 add_subdirectory(odometry)
 add_subdirectory(simulation)
 add_subdirectory(calibration)

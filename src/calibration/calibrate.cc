@@ -373,6 +373,8 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   for (int i = 0; i < n; ++i) uses_vo[i] = UsesVisualOdometry(input, options, i);  // may throw
   // Cameras in parallel, each camera's board poses on the threads left over.
   const int threads = ResolveThreads(options.num_threads);
+  report.options = options;
+  report.options.num_threads = threads;
   CalibrateOptions per_camera = options;
   per_camera.pose_options.num_threads = std::max(1, threads / std::min(n, threads));
   Progress camera_progress("calibrate", n, "cameras (intrinsics, board poses)",

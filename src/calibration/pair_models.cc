@@ -95,13 +95,11 @@ constexpr int kMinPosePairsB = 2;
 // the pose-level estimate (poses conditioned on fixed intrinsics) cannot.
 // Leaves `m` as it is when the adjustment fails (reported in the message).
 void RefineAtPixelLevel(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
-                        BoardTopology topology, int reference_board,
-                        const CalibrateOptions& options, ModelReport* m) {
+                        BoardTopology topology, int reference_board, ModelReport* m) {
   RigBundleAdjustmentOptions ro;
   ro.board_topology = topology;
   ro.reference_board_id = reference_board;
   ro.refine_intrinsics = {!a.intrinsics_given, !b.intrinsics_given};
-  ro.pose_options = options.pose_options;
   RigInitialGuess guess;
   guess.T_cam_cam0 = {Rigid3::Identity(), m->estimate.T_a_b.Inverse()};
   guess.board_poses = {a.poses, b.poses};  // computed once per camera, with these intrinsics
@@ -181,7 +179,7 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
   ApplyConsistencyGate(options, &m);
   m.prediction = PredictModelA(pairs, X);
   if (m.status == ModelStatus::kOk && options.pixel_level) {
-    RefineAtPixelLevel(targets, ca, cb, BoardTopology::kIndependent, -1, options, &m);
+    RefineAtPixelLevel(targets, ca, cb, BoardTopology::kIndependent, -1, &m);
   }
   return m;
 }
@@ -213,7 +211,7 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
   m.prediction = PredictModelB(pairs, X, m.estimate.T_w_v);
   m.theta = m.prediction.theta;
   if (m.status == ModelStatus::kOk && options.pixel_level) {
-    RefineAtPixelLevel(targets, ca, cb, BoardTopology::kRigid, best_p, options, &m);
+    RefineAtPixelLevel(targets, ca, cb, BoardTopology::kRigid, best_p, &m);
   }
   return m;
 }

@@ -300,7 +300,6 @@ bool RunJoint(const CalibrationInput& input, const CalibrateOptions& options,
     guess.T_cam_cam0.push_back(T_init[m] * T_root_inv);
     guess.board_poses.push_back(cameras[m].poses);
   }
-  ro.pose_options = options.pose_options;
   // Static boards fixed to each other when a pair's Model B says so (boards seen by different
   // cameras in the same frames then link them); else each board's pose per frame.
   std::vector<BoardTopology> topologies = {BoardTopology::kIndependent};

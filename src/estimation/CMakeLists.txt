@@ -4,6 +4,7 @@ rigcal_add_library(estimation
   SRCS
     estimation_result.cc
     extrinsic_model.cc
+    marginal_covariance.cc
     estimator_options.cc
     nuisance_problem.cc
     observability.cc

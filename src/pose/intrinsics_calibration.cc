@@ -11,7 +11,7 @@
 
 #include "planar_pnp.h"
 #include "rigcal/geometry/se3_manifold.h"
-#include "rigcal/pose/marginal_covariance.h"
+#include "rigcal/estimation/marginal_covariance.h"
 #include "rigcal/pose/reprojection_error.h"
 #include "rigcal/util/error.h"
 

@@ -243,16 +243,12 @@ std::map<std::string, int> InitializeProblem(const std::vector<Camera>& cameras,
 
 // Camera k's usable views (a known board, enough corners, a usable initial pose; the others
 // go to `rejected` with the reason) and its initial pixel sigma.
-void AddCameraViews(int k, const Camera& camera, const CameraObservations& observations,
+void AddCameraViews(int k, const CameraObservations& observations,
                     const TargetSet& targets, const RigInitialGuess& initial,
                     const RigBundleAdjustmentOptions& options,
                     const std::map<std::string, int>& frame_index, RigProblemData* data,
                     std::vector<RigRejectedView>* rejected) {
-  CameraBoardPoses computed;
-  if (initial.board_poses.empty()) {
-    computed = EstimateBoardPoses(camera, observations, options.pose_options);
-  }
-  const CameraBoardPoses& poses = initial.board_poses.empty() ? computed : *initial.board_poses[k];
+  const CameraBoardPoses& poses = *initial.board_poses[k];
   std::vector<double> rms;
   for (const FrameObservations& f : observations.frames) {
     for (const BoardObservation& b : f.result.boards) {
@@ -389,7 +385,7 @@ std::string SetUp(const std::vector<Camera>& cameras,
   const std::map<std::string, int> frame_index =
       InitializeProblem(cameras, observations, targets, initial, options, data);
   for (int k = 0; k < static_cast<int>(cameras.size()); ++k) {
-    AddCameraViews(k, cameras[k], observations[k], targets, initial, options, frame_index, data,
+    AddCameraViews(k, observations[k], targets, initial, options, frame_index, data,
                    rejected);
   }
   if (data->views.empty()) return "no usable view (every view was rejected)";
@@ -768,8 +764,8 @@ RigBundleAdjustmentResult RunRigBundleAdjustment(
   RIGCAL_CHECK_EQ(observations.size(), cameras.size());
   RIGCAL_CHECK_EQ(static_cast<int>(initial.T_cam_cam0.size()), n)
       << "RigInitialGuess::T_cam_cam0 needs one entry per camera";
-  RIGCAL_CHECK(initial.board_poses.empty() || static_cast<int>(initial.board_poses.size()) == n)
-      << "RigInitialGuess::board_poses needs none or one entry per camera";
+  RIGCAL_CHECK_EQ(static_cast<int>(initial.board_poses.size()), n)
+      << "RigInitialGuess::board_poses needs one entry per camera";
   for (const CameraBoardPoses* p : initial.board_poses) RIGCAL_CHECK(p != nullptr);
   RIGCAL_CHECK(!targets.empty());
   for (const Camera& camera : cameras) camera.Check();

@@ -12,7 +12,7 @@
 #include "rig_problem.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/geometry/se3_manifold.h"
-#include "rigcal/pose/marginal_covariance.h"
+#include "rigcal/estimation/marginal_covariance.h"
 
 namespace rigcal::internal {
 namespace {

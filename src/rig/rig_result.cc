@@ -52,7 +52,6 @@ void RigBundleAdjustmentOptions::Check() const {
           ">= 0");
   Require(weak_eigenvalue >= unobservable_eigenvalue, "weak_eigenvalue", weak_eigenvalue,
           ">= unobservable_eigenvalue");
-  pose_options.Check();
 }
 
 EstimationResult RigBundleAdjustmentResult::Pair(int a, int b) const {

@@ -21,6 +21,7 @@
 #include "rigcal/render/observe.h"
 #include "rigcal/render/scene.h"
 #include "rigcal/util/atomic_file.h"
+#include "rigcal/util/parallel.h"
 #include "testing/test_util.h"
 
 namespace rigcal {
@@ -327,6 +328,39 @@ TEST(MultiCamera, JointCovarianceNeesIsInItsChiSquareBand) {
   // 99% band of chi2(72) / 72: [0.64, 1.44].
   EXPECT_GT(nees / dof, 0.64) << nees;
   EXPECT_LT(nees / dof, 1.44) << nees;
+}
+
+// The report keeps the options it was made with, resolved: the thread count actually used,
+// and the model, odometry and board-copies choices as given.
+TEST(MultiCamera, ReportKeepsItsResolvedOptions) {
+  const Scene scene = ReadSceneYaml(TestImages("surround_aprilgrid") + "/scene.yaml");
+  CalibrationInput input;
+  input.dataset = "surround (detections)";
+  input.targets = scene.targets;
+  input.cameras = ObserveScene(scene, MakeTrajectory(scene), 0.15, 1701);
+  CalibrateOptions options;
+  options.num_threads = 0;  // all cores
+  options.model = ExtrinsicModel::kA;
+  options.odometry = OdometrySource::kBoard;
+  options.board_copies = BoardCopies::kShared;
+  const CalibrationReport report = Calibrate(input, options);
+  EXPECT_EQ(report.options.num_threads, ResolveThreads(0));
+  EXPECT_GE(report.options.num_threads, 1);
+  ASSERT_TRUE(report.options.model.has_value());
+  EXPECT_EQ(*report.options.model, ExtrinsicModel::kA);
+  EXPECT_EQ(report.options.odometry, OdometrySource::kBoard);
+  EXPECT_EQ(report.options.board_copies, BoardCopies::kShared);
+  // The requested model is the recommended one wherever it is usable, and nothing else is.
+  ASSERT_FALSE(report.pairs.empty());
+  int with_a = 0;
+  for (const PairReport& p : report.pairs) {
+    const ModelReport* a = p.Model(ExtrinsicModel::kA);
+    const bool usable = a != nullptr && a->status == ModelStatus::kOk;
+    with_a += usable ? 1 : 0;
+    EXPECT_EQ(p.recommended.has_value(), usable) << p.recommendation;
+    if (usable) EXPECT_EQ(*p.recommended, ExtrinsicModel::kA) << p.recommendation;
+  }
+  EXPECT_GE(with_a, 3);  // the surround's neighbours share boards
 }
 
 }  // namespace

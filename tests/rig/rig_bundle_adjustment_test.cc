@@ -17,7 +17,7 @@
 #include "rigcal/pose/intrinsics_calibration.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_error.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
-#include "rigcal/rig/rig_initialization.h"
+#include "rigcal/pose/rig_initialization.h"
 #include "testing/test_util.h"
 
 namespace rigcal {
@@ -51,7 +51,7 @@ TEST(RigBundleAdjustmentTest, NoiseFreeRecoversExtrinsicsAndIntrinsics) {
   options.gradient_tolerance = 1e-16;
   options.max_iterations = 200;
   const RigBundleAdjustmentResult result =
-      RunRigBundleAdjustment(start, obs, rig.targets, PerturbedGuess(rig, rng), options);
+      testing::AdjustRig(start, obs, rig.targets, PerturbedGuess(rig, rng), options);
   std::printf("%s", result.BriefReport().c_str());
   ASSERT_TRUE(result.IsUsable()) << result.message;
   for (int k = 1; k < 3; ++k) {
@@ -76,7 +76,7 @@ TEST(RigBundleAdjustmentTest, NoiseFreeModelBRecoversBoardToBoard) {
   options.noise_model = PixelNoiseModel::kFixed;
   options.function_tolerance = options.parameter_tolerance = options.gradient_tolerance = 1e-16;
   const RigBundleAdjustmentResult result =
-      RunRigBundleAdjustment(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
+      testing::AdjustRig(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
   std::printf("%s", result.BriefReport().c_str());
   ASSERT_TRUE(result.IsUsable()) << result.message;
   EXPECT_LT(RotationDistance(result.cameras[1].T_cam_cam0, rig.T_cam_cam0[1]), 1e-9);
@@ -105,7 +105,7 @@ NeesStats MonteCarlo(const testing::SyntheticRig& rig, int trials, double sigma,
   for (int t = 0; t < trials; ++t) {
     const std::vector<CameraObservations> obs = testing::Observe(rig, sigma, rng);
     const RigBundleAdjustmentResult r =
-        RunRigBundleAdjustment(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
+        testing::AdjustRig(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
     EXPECT_TRUE(r.IsUsable()) << r.message;
     if (!r.IsUsable()) continue;
     s.rig_nees += Nees(r.cameras[1].T_cam_cam0, rig.T_cam_cam0[1], r.cameras[1].cov) / trials;
@@ -171,7 +171,7 @@ TEST(RigBundleAdjustmentTest, PoseLevelWithCalibratedIntrinsicsIsOptimistic) {
       (which == 0 ? nees_true : nees_calibrated) += nees;
     }
     const RigBundleAdjustmentResult r =
-        RunRigBundleAdjustment(cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
+        testing::AdjustRig(cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
     ASSERT_TRUE(r.IsUsable());
     nees_rig += Nees(r.cameras[1].T_cam_cam0, rig.T_cam_cam0[1], r.cameras[1].cov) / trials;
   }
@@ -202,7 +202,7 @@ TEST(RigBundleAdjustmentTest, CovarianceMatchesCeresCovariance) {
   options.refine_intrinsics = {false, true};
   options.huber_loss_px = 0.0;
   const RigBundleAdjustmentResult r =
-      RunRigBundleAdjustment(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
+      testing::AdjustRig(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng), options);
   ASSERT_TRUE(r.IsUsable()) << r.message;
 
   Se3LeftManifold manifold;
@@ -288,7 +288,7 @@ TEST(RigBundleAdjustmentTest, OutlierCornersAreRejected) {
     ++planted;
   }
   const RigBundleAdjustmentResult r =
-      RunRigBundleAdjustment(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng));
+      testing::AdjustRig(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng));
   ASSERT_TRUE(r.IsUsable()) << r.message;
   EXPECT_GE(r.cameras[1].num_corners_rejected, planted);
   EXPECT_LE(r.cameras[1].num_corners_rejected, planted + 3);
@@ -310,7 +310,7 @@ TEST(RigBundleAdjustmentTest, ModelBSingleAxisRotationIsUnobservable) {
   }
   const std::vector<CameraObservations> obs = testing::Observe(rig, 0.2, rng);
   const RigBundleAdjustmentResult r =
-      RunRigBundleAdjustment(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng));
+      testing::AdjustRig(rig.cameras, obs, rig.targets, PerturbedGuess(rig, rng));
   std::printf("%s", r.BriefReport().c_str());
   EXPECT_EQ(r.status, EstimationStatus::kUnobservable);
   EXPECT_FALSE(r.cameras[1].observability.directions.empty());

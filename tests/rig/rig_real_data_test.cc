@@ -21,7 +21,7 @@
 #include "rigcal/pose/intrinsics_calibration.h"
 #include "rigcal/render/render_dataset.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
-#include "rigcal/rig/rig_initialization.h"
+#include "rigcal/pose/rig_initialization.h"
 #include "testing/test_util.h"
 
 namespace rigcal {

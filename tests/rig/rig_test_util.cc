@@ -4,6 +4,7 @@
 
 #include "pose_test_util.h"
 #include "rigcal/geometry/rotation.h"
+#include "rigcal/pose/board_pose.h"
 
 namespace rigcal::testing {
 namespace {
@@ -113,6 +114,19 @@ Camera PerturbIntrinsics(const Camera& camera, double scale, Random& rng) {
 double Nees(const Rigid3& T_est, const Rigid3& T_true, const Matrix6d& cov) {
   const Vector6d e = LogSE3(T_est * T_true.Inverse());
   return e.dot(cov.ldlt().solve(e));
+}
+
+RigBundleAdjustmentResult AdjustRig(const std::vector<Camera>& cameras,
+                                    const std::vector<CameraObservations>& observations,
+                                    const TargetSet& targets, RigInitialGuess guess,
+                                    const RigBundleAdjustmentOptions& options) {
+  std::vector<CameraBoardPoses> poses;
+  for (size_t k = 0; k < cameras.size() && k < observations.size(); ++k) {
+    poses.push_back(EstimateBoardPoses(cameras[k], observations[k]));
+  }
+  guess.board_poses.clear();
+  for (const CameraBoardPoses& p : poses) guess.board_poses.push_back(&p);
+  return RunRigBundleAdjustment(cameras, observations, targets, guess, options);
 }
 
 }  // namespace rigcal::testing

@@ -9,6 +9,7 @@
 #include "rigcal/data/observation.h"
 #include "rigcal/geometry/rigid3.h"
 #include "rigcal/util/random.h"
+#include "rigcal/rig/rig_bundle_adjustment.h"
 
 namespace rigcal::testing {
 
@@ -40,5 +41,12 @@ Camera PerturbIntrinsics(const Camera& camera, double scale, Random& rng);
 
 // e^T cov^-1 e, e = LogSE3(T_est * T_true^-1).
 double Nees(const Rigid3& T_est, const Rigid3& T_true, const Matrix6d& cov);
+
+// RunRigBundleAdjustment with `guess.board_poses` filled as a caller's per-camera state
+// holds them: each camera's EstimateBoardPoses with the cameras given (default options).
+RigBundleAdjustmentResult AdjustRig(const std::vector<Camera>& cameras,
+                                    const std::vector<CameraObservations>& observations,
+                                    const TargetSet& targets, RigInitialGuess guess,
+                                    const RigBundleAdjustmentOptions& options = {});
 
 }  // namespace rigcal::testing

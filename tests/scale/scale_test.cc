@@ -20,7 +20,7 @@
 #include "rigcal/cli/detect_command.h"
 #include "rigcal/geometry/rotation.h"
 #include "rigcal/pose/board_odometry.h"
-#include "rigcal/pose/marginal_covariance.h"
+#include "rigcal/estimation/marginal_covariance.h"
 #include "rigcal/render/observe.h"
 #include "rigcal/render/scene.h"
 #include "rigcal/util/atomic_file.h"

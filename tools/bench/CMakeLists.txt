@@ -34,7 +34,7 @@ add_executable(bench_rig
   ${PROJECT_SOURCE_DIR}/tests/pose/pose_test_util.cc)
 target_include_directories(bench_rig PRIVATE ${PROJECT_SOURCE_DIR}/tests/rig
                            ${PROJECT_SOURCE_DIR}/tests/pose)
-target_link_libraries(bench_rig PRIVATE rigcal_rig rigcal_detection rigcal_io ${OpenCV_LIBS})
+target_link_libraries(bench_rig PRIVATE rigcal_pose rigcal_rig rigcal_detection rigcal_io ${OpenCV_LIBS})
 target_compile_definitions(bench_rig PRIVATE RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}"
                            RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}")
 rigcal_set_warnings(bench_rig)

@@ -28,7 +28,7 @@
 #include "rigcal/io/dataset.h"
 #include "rigcal/pose/intrinsics_calibration.h"
 #include "rigcal/rig/rig_bundle_adjustment.h"
-#include "rigcal/rig/rig_initialization.h"
+#include "rigcal/pose/rig_initialization.h"
 
 namespace rigcal {
 namespace {

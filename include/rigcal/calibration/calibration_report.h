@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "rigcal/calibration/calibrate_options.h"
 #include "rigcal/camera/camera.h"
 #include "rigcal/estimation/estimation_result.h"
 #include "rigcal/estimation/extrinsic_model.h"
@@ -245,6 +246,9 @@ struct RigReport {
 struct CalibrationReport {
   std::string dataset;      // dataset folder or observations folder
   std::string target_file;  // target.yaml used
+  // The options the run was made with, checked and resolved (num_threads: the threads used),
+  // so that a run can be described and repeated.
+  CalibrateOptions options;
   std::vector<CameraReport> cameras;
   // Every pair that was estimated: the consecutive pairs cam(i) -> cam(i+1) and, with three or
   // more cameras, every other pair whose cameras see a common board; sorted by (a, b).

@@ -40,7 +40,7 @@
 #include "rigcal/data/observation.h"
 #include "rigcal/estimation/estimation_result.h"
 #include "rigcal/geometry/rigid3.h"
-#include "rigcal/pose/board_pose.h"
+#include "rigcal/data/board_pose.h"
 
 namespace rigcal {
 
@@ -108,10 +108,6 @@ struct RigBundleAdjustmentOptions {
   double unobservable_eigenvalue = 1e-4;
   double weak_eigenvalue = 1e-2;
 
-  // Board-pose options of the initialisation (planar PnP per view, initial intrinsics); views
-  // whose pose fails or is kFlipped are rejected before the adjustment.
-  BoardPoseOptions pose_options;
-
   // Throws InputError (field = the member's name) naming the value and the broken constraint.
   void Check() const;
 };
@@ -122,8 +118,10 @@ struct RigBundleAdjustmentOptions {
 // T_cam0_ref = T_camk_cam0^-1 T_camk_board T_ref_board^-1).
 struct RigInitialGuess {
   std::vector<Rigid3> T_cam_cam0;        // T_camk_cam0, e.g. from InitializeRigExtrinsics
-  // Optional: each camera's single-view board poses, as EstimateBoardPoses(cameras[k],
-  // observations[k], options.pose_options) returns them (not owned). Empty: computed here.
+  // Required, one per camera (not owned): the camera's single-view board poses, as
+  // EstimateBoardPoses (pose/board_pose.h) computes them with cameras[k] from observations[k],
+  // the caller's per-camera state. They start the views' poses; a view whose pose is missing,
+  // failed or kFlipped is rejected before the adjustment. Nothing here estimates them again.
   std::vector<const CameraBoardPoses*> board_poses;
   std::map<int, Rigid3> T_ref_board;     // board id -> T_ref_board (kRigid)
   std::map<std::pair<std::string, int>, Rigid3> T_cam0_board;  // (frame id, board id)

@@ -1,4 +1,4 @@
-#include "rigcal/rig/rig_initialization.h"
+#include "rigcal/pose/rig_initialization.h"
 
 #include <map>
 #include <set>
@@ -56,6 +56,7 @@ RigInitialization InitializeRigExtrinsics(const std::vector<Camera>& cameras,
   for (int k = 0; k < n; ++k) {
     out.board_poses.push_back(EstimateBoardPoses(cameras[k], observations[k], pose_options));
   }
+  for (const CameraBoardPoses& poses : out.board_poses) out.guess.board_poses.push_back(&poses);
   out.guess.T_cam_cam0.assign(n, Rigid3::Identity());
   std::vector<bool> known(n, false);
   known[0] = true;

@@ -17,15 +17,24 @@
 
 namespace rigcal {
 
+// Move-only: guess.board_poses points into board_poses (a std::vector's elements keep their
+// addresses when the vector is moved, not when it is copied).
 struct RigInitialization {
+  RigInitialization() = default;
+  RigInitialization(RigInitialization&&) = default;
+  RigInitialization& operator=(RigInitialization&&) = default;
+  RigInitialization(const RigInitialization&) = delete;
+  RigInitialization& operator=(const RigInitialization&) = delete;
+
   bool success = false;
   // One line per camera: how it was initialised, or why it could not be.
   std::string message;
-  // T_camk_cam0 (identity for k = 0); the board-to-board transforms and board poses are left
-  // to RunRigBundleAdjustment's own initialisation. Ready for RunRigBundleAdjustment.
-  RigInitialGuess guess;
-  // Each camera's board poses (with the given intrinsics), for reports.
+  // Each camera's board poses (with the given intrinsics), computed once.
   std::vector<CameraBoardPoses> board_poses;
+  // T_camk_cam0 (identity for k = 0) and those board poses; the board-to-board transforms and
+  // the frames' poses are left to RunRigBundleAdjustment's own initialisation. Ready for
+  // RunRigBundleAdjustment while this object lives.
+  RigInitialGuess guess;
 };
 
 // Initial extrinsics of every camera. Fails (success false) when some camera shares no frame

@@ -1,4 +1,4 @@
-#include "rigcal/pose/marginal_covariance.h"
+#include "rigcal/estimation/marginal_covariance.h"
 
 #include <cmath>
 #include <vector>
