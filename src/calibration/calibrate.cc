@@ -396,20 +396,20 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   report.times.intrinsics_s = SecondsSince(t_intrinsics);
 
   const Clock::time_point t_extrinsics = Clock::now();
-  std::vector<internal::PairCamera> pair_cameras(n);
+  std::vector<internal::CameraState> camera_states(n);
   for (int i = 0; i < n; ++i) {
-    pair_cameras[i].index = i;
-    pair_cameras[i].camera = &report.cameras[i].camera;
-    pair_cameras[i].observations = &input.cameras[i];
-    pair_cameras[i].poses = &poses[i];
-    pair_cameras[i].intrinsics_cov = intrinsics_cov[i];
-    pair_cameras[i].intrinsics_given = report.cameras[i].intrinsics_given;
-    pair_cameras[i].vo = uses_vo[i] ? &vo[i] : nullptr;
+    camera_states[i].index = i;
+    camera_states[i].camera = &report.cameras[i].camera;
+    camera_states[i].observations = &input.cameras[i];
+    camera_states[i].poses = &poses[i];
+    camera_states[i].intrinsics_cov = intrinsics_cov[i];
+    camera_states[i].intrinsics_given = report.cameras[i].intrinsics_given;
+    camera_states[i].vo = uses_vo[i] ? &vo[i] : nullptr;
   }
   // The pairs of the camera graph: consecutive ones, and with three or more cameras every
   // pair that sees a common board. Pairs in parallel (and, inside a pair, its models).
   Eigen::MatrixXi any_board, common_board;
-  internal::CountCovisibility(pair_cameras, &any_board, &common_board);
+  internal::CountCovisibility(camera_states, &any_board, &common_board);
   const std::vector<std::pair<int, int>> pairs = internal::CandidatePairs(common_board);
   const int num_pairs = static_cast<int>(pairs.size());
   report.pairs.resize(num_pairs);
@@ -421,12 +421,12 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
     for (int k = 0; k < 3 && !untrusted.empty(); ++k) model_progress.Tick();
     report.pairs[i] =
         untrusted.empty()
-            ? internal::CalibratePair(input.targets, pair_cameras[a], pair_cameras[b], options,
+            ? internal::CalibratePair(input.targets, camera_states[a], camera_states[b], options,
                                       &model_progress)
             : RefusedPair(a, b, untrusted);
   });
   std::vector<bool> adopted;
-  internal::BuildRig(input, options, pair_cameras, uses_vo, any_board, common_board, &report,
+  internal::BuildRig(input, options, camera_states, uses_vo, any_board, common_board, &report,
                      &adopted);
   AdoptAdjustedIntrinsics(adopted, &report);
   report.times.extrinsics_s = SecondsSince(t_extrinsics);

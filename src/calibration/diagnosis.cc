@@ -62,7 +62,7 @@ CameraBoardPoses ShiftFrames(const CameraBoardPoses& b, const CameraObservations
 
 }  // namespace
 
-std::string SynchronisationEvidence(const PairCamera& a, const PairCamera& b, int board,
+std::string SynchronisationEvidence(const CameraState& a, const CameraState& b, int board,
                                     const CalibrateOptions& options, double chi2_per_dof) {
   int best_shift = 0;
   Fit best;
@@ -128,9 +128,9 @@ std::string MovedBoardEvidence(const std::vector<PosePair>& pairs,
 }
 
 // The given intrinsics' fit to each camera's own board views, when it is poor.
-std::string IntrinsicsEvidence(const PairCamera& a, const PairCamera& b) {
+std::string IntrinsicsEvidence(const CameraState& a, const CameraState& b) {
   std::string out;
-  for (const PairCamera* c : {&a, &b}) {
+  for (const CameraState* c : {&a, &b}) {
     if (!c->intrinsics_given || c->vo) continue;
     const double ratio = RmsOverExpected(*c->observations, *c->poses);
     if (!(ratio > 3.0)) continue;
@@ -146,7 +146,7 @@ std::string IntrinsicsEvidence(const PairCamera& a, const PairCamera& b) {
 
 }  // namespace
 
-int SharedBoard(const PairCamera& a, const PairCamera& b) {
+int SharedBoard(const CameraState& a, const CameraState& b) {
   std::map<int, std::set<std::string>> fa, fb;
   for (const BoardPose& p : a.poses->poses) {
     if (p.IsUsable()) fa[p.board_id].insert(p.frame_id);
@@ -165,7 +165,7 @@ int SharedBoard(const PairCamera& a, const PairCamera& b) {
   return best;
 }
 
-BoardCopySplit::BoardCopySplit(const TargetSet& original, const PairCamera& b, int board_id) {
+BoardCopySplit::BoardCopySplit(const TargetSet& original, const CameraState& b, int board_id) {
   int max_id = 0;
   for (const Board& board : original.boards()) max_id = std::max(max_id, board.id());
   copy_id = max_id + 1;
@@ -215,7 +215,7 @@ void CheckBoardCopies(const std::string& na, const std::string& nb, int shared,
 
 // 2. A board that moved, for Model B: tested on the board pair it used (the different boards
 // with the most common frames).
-void CheckMovedBoard(const PairCamera& a, const PairCamera& b, const CalibrateOptions& options,
+void CheckMovedBoard(const CameraState& a, const CameraState& b, const CalibrateOptions& options,
                      Causes* c) {
   const CameraBoardPoses& pa = *a.poses;
   const CameraBoardPoses& pb = *b.poses;
@@ -243,7 +243,7 @@ void CheckMovedBoard(const PairCamera& a, const PairCamera& b, const CalibrateOp
 }
 
 // 4. Wrong intrinsics.
-void CheckIntrinsics(const PairCamera& a, const PairCamera& b, Causes* c) {
+void CheckIntrinsics(const CameraState& a, const CameraState& b, Causes* c) {
   const std::string intrinsics = IntrinsicsEvidence(a, b);
   if (!intrinsics.empty()) {
     c->found.push_back(intrinsics);
@@ -260,7 +260,7 @@ void CheckIntrinsics(const PairCamera& a, const PairCamera& b, Causes* c) {
 
 }  // namespace
 
-void Diagnose(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+void Diagnose(const TargetSet& targets, const CameraState& a, const CameraState& b,
               const CalibrateOptions& options, const PairEvidence& evidence, ModelReport* m) {
   (void)targets;
   const std::string na = a.observations->camera_name, nb = b.observations->camera_name;

@@ -94,7 +94,7 @@ constexpr int kMinPosePairsB = 2;
 // calibrated. Its covariance accounts for the intrinsics' uncertainty, which
 // the pose-level estimate (poses conditioned on fixed intrinsics) cannot.
 // Leaves `m` as it is when the adjustment fails (reported in the message).
-void RefineAtPixelLevel(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+void RefineAtPixelLevel(const TargetSet& targets, const CameraState& a, const CameraState& b,
                         BoardTopology topology, int reference_board, ModelReport* m) {
   RigBundleAdjustmentOptions ro;
   ro.board_topology = topology;
@@ -151,7 +151,7 @@ void RefineAtPixelLevel(const TargetSet& targets, const PairCamera& a, const Pai
   }
 }
 
-ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const PairCamera& cb,
+ModelReport RunModelA(const TargetSet& targets, const CameraState& ca, const CameraState& cb,
                       const CalibrateOptions& options) {
   const CameraBoardPoses& a = *ca.poses;
   const CameraBoardPoses& b = *cb.poses;
@@ -184,7 +184,7 @@ ModelReport RunModelA(const TargetSet& targets, const PairCamera& ca, const Pair
   return m;
 }
 
-ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const PairCamera& cb,
+ModelReport RunModelB(const TargetSet& targets, const CameraState& ca, const CameraState& cb,
                       const CalibrateOptions& options) {
   const CameraBoardPoses& a = *ca.poses;
   const CameraBoardPoses& b = *cb.poses;
@@ -216,7 +216,7 @@ ModelReport RunModelB(const TargetSet& targets, const PairCamera& ca, const Pair
   return m;
 }
 
-ModelReport RunModelC(const PairCamera& ca, const PairCamera& cb,
+ModelReport RunModelC(const CameraState& ca, const CameraState& cb,
                       const CalibrateOptions& options) {
   const CameraBoardPoses& a = *ca.poses;
   const CameraBoardPoses& b = *cb.poses;
@@ -282,7 +282,7 @@ void ListRejected(const std::vector<std::string>& names, ModelReport* m) {
   }
 }
 
-PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+PairReport CalibratePair(const TargetSet& targets, const CameraState& a, const CameraState& b,
                          const CalibrateOptions& options, Progress* progress) {
   PairReport pair;
   pair.camera_a = a.index;

@@ -9,8 +9,12 @@
 
 namespace rigcal::internal {
 
-// What the pair's estimators need of one camera.
-struct PairCamera {
+// One camera's state, built once by Calibrate from that camera's data alone: its camera
+// (intrinsics), their covariance, its views (observations), its board poses and, on visual
+// odometry, its odometry. Every model of every pair and the joint rig problem read the
+// cameras through it; none estimates a camera's poses or intrinsics again (the pixel-level
+// adjustments refine intrinsics inside their own problems and report them).
+struct CameraState {
   int index = 0;                          // in the report's cameras
   const Camera* camera = nullptr;         // intrinsics used for the poses
   const CameraObservations* observations = nullptr;
@@ -29,13 +33,13 @@ struct PairCamera {
 constexpr int kMinMotions = 2;
 
 // Models A, B and C for cameras a and b.
-PairReport CalibratePair(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+PairReport CalibratePair(const TargetSet& targets, const CameraState& a, const CameraState& b,
                          const CalibrateOptions& options, Progress* progress = nullptr);
 
 // Model C when camera a's or b's motions come from visual odometry
 // (visual_model_c.cc): the board camera's odometry against the VO camera's,
 // with the VO's scale estimated (EstimateModelCWithScale).
-ModelReport RunModelCVisual(const PairCamera& a, const PairCamera& b,
+ModelReport RunModelCVisual(const CameraState& a, const CameraState& b,
                             const CalibrateOptions& options);
 
 // Shared by the models (pair_models.cc):
@@ -48,13 +52,13 @@ Rigid3 SetEstimate(EstimationResult estimate, ModelReport* m);
 void ListRejected(const std::vector<std::string>& names, ModelReport* m);
 
 // The board id that both cameras see (usable poses) in the most common frames, or -1.
-int SharedBoard(const PairCamera& a, const PairCamera& b);
+int SharedBoard(const CameraState& a, const CameraState& b);
 
 // Camera b with its view of board `board_id` relabelled as a second print of that board
 // (new id copy_id, added to `targets`): what Model B needs when each camera faces its own
 // print of one board. Owns the relabelled data; `camera` points into it.
 struct BoardCopySplit {
-  BoardCopySplit(const TargetSet& original, const PairCamera& b, int board_id);
+  BoardCopySplit(const TargetSet& original, const CameraState& b, int board_id);
   BoardCopySplit(const BoardCopySplit&) = delete;
   BoardCopySplit& operator=(const BoardCopySplit&) = delete;
 
@@ -62,7 +66,7 @@ struct BoardCopySplit {
   TargetSet targets;
   CameraObservations observations;
   CameraBoardPoses poses;
-  PairCamera camera;
+  CameraState camera;
 };
 
 // What the pair's tests found, for the diagnoses of its inconsistent models: camera b's
@@ -77,13 +81,13 @@ struct PairEvidence {
 
 // SynchronisationEvidence (diagnosis.cc): Model A on the shared board with camera b's frames
 // shifted by -2..2 places; the shift that makes the residuals fit, as a sentence, or empty.
-std::string SynchronisationEvidence(const PairCamera& a, const PairCamera& b, int board,
+std::string SynchronisationEvidence(const CameraState& a, const CameraState& b, int board,
                                     const CalibrateOptions& options, double chi2_per_dof);
 
 // Fills m->diagnosis for an inconsistent model (diagnosis.cc): the likely causes, those the
 // data support first (each with its test's figures), then the others of the list: two boards
 // with the same ids, a board that moved, unsynchronised cameras, wrong intrinsics.
-void Diagnose(const TargetSet& targets, const PairCamera& a, const PairCamera& b,
+void Diagnose(const TargetSet& targets, const CameraState& a, const CameraState& b,
               const CalibrateOptions& options, const PairEvidence& evidence, ModelReport* m);
 
 // Chooses the recommended model of `pair` (fills recommended, recommendation, notes).

@@ -147,7 +147,7 @@ std::map<std::string, std::set<int>> BoardsByFrame(const CameraBoardPoses& poses
 
 }  // namespace
 
-void CountCovisibility(const std::vector<PairCamera>& cameras, Eigen::MatrixXi* any_board,
+void CountCovisibility(const std::vector<CameraState>& cameras, Eigen::MatrixXi* any_board,
                        Eigen::MatrixXi* common_board) {
   const int n = static_cast<int>(cameras.size());
   std::vector<std::map<std::string, std::set<int>>> frames(n);
@@ -284,10 +284,9 @@ struct Joint {
 };
 
 // Runs the joint adjustment of `members`; returns whether it is usable, with `why` when not.
-bool RunJoint(const CalibrationInput& input, const CalibrateOptions& options,
-              const std::vector<PairCamera>& cameras, const std::vector<Rigid3>& T_init,
-              const std::vector<double>& camera_rms, bool rigid_evidence, Joint* joint,
-              std::string* why) {
+bool RunJoint(const CalibrationInput& input, const std::vector<CameraState>& cameras,
+              const std::vector<Rigid3>& T_init, const std::vector<double>& camera_rms,
+              bool rigid_evidence, Joint* joint, std::string* why) {
   std::vector<Camera> cams;
   std::vector<CameraObservations> obs;
   RigBundleAdjustmentOptions ro;
@@ -422,7 +421,7 @@ void CheckCycles(const Graph& g, const std::vector<bool>& in_forest, RigReport* 
 class GraphRig {
  public:
   GraphRig(const CalibrationInput& input, const CalibrateOptions& options,
-           const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
+           const std::vector<CameraState>& cameras, const std::vector<bool>& uses_vo,
            CalibrationReport* report)
       : input_(input), options_(options), cameras_(cameras), uses_vo_(uses_vo), report_(*report),
         rig_(report->rig), joint_of_(cameras.size(), -1), T_(cameras.size()) {
@@ -493,7 +492,7 @@ class GraphRig {
     joint.members = members;
     std::string why = "its cameras are not connected by estimated pairs";
     if (!same_tree ||
-        !RunJoint(input_, options_, cameras_, T_init_, camera_rms, rigid, &joint, &why)) {
+        !RunJoint(input_, cameras_, T_init_, camera_rms, rigid, &joint, &why)) {
       std::string names;
       for (int m : members) names += (names.empty() ? "" : ", ") + CamName(report_, m);
       rig_.notes.push_back("joint adjustment of " + names + " not used (" + why +
@@ -621,7 +620,7 @@ class GraphRig {
 
   const CalibrationInput& input_;
   const CalibrateOptions& options_;
-  const std::vector<PairCamera>& cameras_;
+  const std::vector<CameraState>& cameras_;
   const std::vector<bool>& uses_vo_;
   CalibrationReport& report_;
   RigReport& rig_;
@@ -638,7 +637,7 @@ class GraphRig {
 }  // namespace
 
 void BuildRig(const CalibrationInput& input, const CalibrateOptions& options,
-              const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
+              const std::vector<CameraState>& cameras, const std::vector<bool>& uses_vo,
               const Eigen::MatrixXi& any_board, const Eigen::MatrixXi& common_board,
               CalibrationReport* report, std::vector<bool>* intrinsics_adopted) {
   const int n = static_cast<int>(cameras.size());

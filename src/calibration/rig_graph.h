@@ -49,7 +49,7 @@ std::vector<std::vector<int>> FundamentalCycles(int n, const std::vector<std::pa
 // Frames in which each camera sees a board (usable pose), per pair frames both do, and frames
 // in which both see the same board: (n x n) matrices, diagonal = the camera's own count.
 // Cameras on visual odometry count as seeing no board.
-void CountCovisibility(const std::vector<PairCamera>& cameras, Eigen::MatrixXi* any_board,
+void CountCovisibility(const std::vector<CameraState>& cameras, Eigen::MatrixXi* any_board,
                        Eigen::MatrixXi* common_board);
 
 // The pairs (a < b) to estimate: every consecutive pair, and with three or more cameras every
@@ -65,7 +65,7 @@ std::vector<std::pair<int, int>> CandidatePairs(const Eigen::MatrixXi& common_bo
 // replace the cameras' (report->cameras) and are flagged in `intrinsics_adopted`.
 // `any_board` and `common_board` are CountCovisibility's counts for `cameras`.
 void BuildRig(const CalibrationInput& input, const CalibrateOptions& options,
-              const std::vector<PairCamera>& cameras, const std::vector<bool>& uses_vo,
+              const std::vector<CameraState>& cameras, const std::vector<bool>& uses_vo,
               const Eigen::MatrixXi& any_board, const Eigen::MatrixXi& common_board,
               CalibrationReport* report, std::vector<bool>* intrinsics_adopted);
 

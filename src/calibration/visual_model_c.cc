@@ -118,7 +118,7 @@ TableIPrediction PredictScaledModelC(std::vector<MotionPair> motions, double sca
 
 }  // namespace
 
-ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
+ModelReport RunModelCVisual(const CameraState& ca, const CameraState& cb,
                             const CalibrateOptions& options) {
   ModelReport m;
   m.model = ExtrinsicModel::kC;
@@ -133,8 +133,8 @@ ModelReport RunModelCVisual(const PairCamera& ca, const PairCamera& cb,
     return m;
   }
   const bool vo_is_a = ca.vo != nullptr;
-  const PairCamera& metric = vo_is_a ? cb : ca;
-  const PairCamera& visual = vo_is_a ? ca : cb;
+  const CameraState& metric = vo_is_a ? cb : ca;
+  const CameraState& visual = vo_is_a ? ca : cb;
   const VisualOdometryResult& vo = *visual.vo;
   const std::string vo_name = visual.poses->camera_name;
   if (!vo.IsUsable()) {

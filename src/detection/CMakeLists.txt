@@ -8,6 +8,7 @@ rigcal_add_library(detection
     dataset_detection.cc
     detection_drawing.cc
     corner_refinement.cc
+    quad_edge_refinement.cc
     homography.cc
     quad_candidates.cc
     tag_decoder.cc

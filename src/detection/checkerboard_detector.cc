@@ -155,115 +155,151 @@ CheckerboardDetector::CheckerboardDetector(const TargetSet& targets,
   RIGCAL_CHECK(!boards_.empty()) << "CheckerboardDetector needs at least one checkerboard";
 }
 
+namespace {
+
+// The board's inner corners by OpenCV's detectors (the classic one first unless the options
+// say otherwise, then the sector-based one, then exhaustive), in OpenCV's order; false when
+// no complete grid was found. *sector_based tells which detector found it.
+bool FindCornerGrid(const cv::Mat& gray, const Board& board,
+                    const CheckerboardDetectorOptions& options, Grid* grid, bool* sector_based) {
+  const int rows = board.Rows(), cols = board.Cols();
+  const cv::Size pattern(cols, rows);
+  std::vector<cv::Point2f> pts;
+  bool found = false;
+  if (options.method != CheckerboardMethod::kSectorBased) {
+    found = cv::findChessboardCorners(gray, pattern, pts,
+                                      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+    // cornerSubPix here only without rigcal's fit, which starts from the
+    // classic detector's corners as they come (cornerSubPix first cost
+    // more than the fit itself) and falls back to cornerSubPix below for
+    // the corners whose fit fails.
+    if (found && !options.refine_corners) CornerSubPix(gray, rows, cols, &pts);
+  }
+  *sector_based = false;
+  if (!found && options.method != CheckerboardMethod::kClassic) {
+    *sector_based = true;
+    found = cv::findChessboardCornersSB(gray, pattern, pts, cv::CALIB_CB_NORMALIZE_IMAGE);
+    if (!found) {
+      found = cv::findChessboardCornersSB(gray, pattern, pts,
+                                          cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE);
+    }
+  }
+  if (!found || static_cast<int>(pts.size()) != rows * cols) return false;
+  grid->resize(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) (*grid)[i] = Eigen::Vector2d(pts[i].x, pts[i].y);
+  return true;
+}
+
+// The grid re-ordered to the board's ids: of the orderings with the board's front facing the
+// camera, the one whose corner 0 has the black outer square (for an orientation-ambiguous
+// board: whose x axis points most to the right). False when no ordering faces the camera.
+bool OrderCornerGrid(const cv::Mat& gray, const Board& board, const Grid& g, Grid* ordered) {
+  const int rows = board.Rows(), cols = board.Cols();
+  std::vector<Grid> candidates;
+  for (int t = 0; t < (rows == cols ? 2 : 1); ++t) {
+    for (int fr = 0; fr < 2; ++fr) {
+      for (int fc = 0; fc < 2; ++fc) {
+        Grid q = Reorder(g, rows, cols, Ordering{t == 1, fr == 1, fc == 1});
+        Eigen::Vector2d ex, ey;
+        Axes(q, rows, cols, &ex, &ey);
+        if (ex.x() * ey.y() - ex.y() * ey.x() < 0) candidates.push_back(std::move(q));
+      }
+    }
+  }
+  if (candidates.empty()) return false;
+  const bool ambiguous = CheckerboardOrientationAmbiguous(board);
+  size_t best = 0;
+  double best_score = -1e18;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    double score;
+    if (ambiguous) {
+      Eigen::Vector2d ex, ey;
+      Axes(candidates[i], rows, cols, &ex, &ey);
+      score = ex.x() / std::max(ex.norm(), 1e-9);  // x axis to the right
+    } else {
+      // The square outside corner 0 is black, the one outside the last corner white.
+      score = OuterSquareGrey(gray, candidates[i], cols, rows - 1, cols - 1) -
+              OuterSquareGrey(gray, candidates[i], cols, 0, 0);
+    }
+    if (score > best_score) {
+      best_score = score;
+      best = i;
+    }
+  }
+  *ordered = std::move(candidates[best]);
+  return true;
+}
+
+// The observation of `board` from its ordered grid `q`: each corner refined by rigcal's
+// X-junction fit (when the options ask for it), and, for the classic detector's corners,
+// cornerSubPix where the fit failed.
+BoardObservation RefinedObservation(const cv::Mat& gray, const Board& board,
+                                    const CheckerboardDetectorOptions& options, const Grid& q,
+                                    bool sector_based) {
+  const int rows = board.Rows(), cols = board.Cols();
+  BoardObservation obs;
+  obs.board_id = board.id();
+  obs.orientation_ambiguous = CheckerboardOrientationAmbiguous(board);
+  CornerRefinementOptions ro;
+  ro.model = CornerModel::kXJunction;
+  ro.window_extent = options.refine_extent;
+  ro.radius_px = options.refine_max_radius_px;
+  std::vector<int> unrefined;  // corners whose fit failed
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int id = r * cols + c;
+      CornerObservation co;
+      co.corner_id = id;
+      co.pixel = q[id];
+      co.point_in_board = board.CornerPoint(id);
+      co.sigma_px = options.unrefined_sigma_px;
+      if (options.refine_corners) {
+        const Eigen::Vector2d e1 = c + 1 < cols ? q[id + 1] - q[id] : q[id] - q[id - 1];
+        const Eigen::Vector2d e2 = r + 1 < rows ? q[id + cols] - q[id] : q[id] - q[id - cols];
+        const CornerRefinementResult fit = RefineCorner(gray, q[id], e1, e2, ro);
+        if (fit.ok) {
+          co.pixel = fit.pixel;
+          co.sigma_px = std::max(fit.sigma_px, options.min_sigma_px);
+        } else {
+          unrefined.push_back(id);
+        }
+      }
+      obs.corners.push_back(co);
+    }
+  }
+  if (!unrefined.empty() && !sector_based) {
+    // The classic detector's corners are no sub-pixel estimates: cornerSubPix
+    // for those the fit could not refine.
+    std::vector<cv::Point2f> fallback;
+    for (int id : unrefined) {
+      fallback.emplace_back(static_cast<float>(q[id].x()), static_cast<float>(q[id].y()));
+    }
+    CornerSubPix(gray, rows, cols, &fallback, &q);
+    for (size_t i = 0; i < unrefined.size(); ++i) {
+      obs.corners[unrefined[i]].pixel = Eigen::Vector2d(fallback[i].x, fallback[i].y);
+    }
+  }
+  return obs;
+}
+
+}  // namespace
+
 DetectionResult CheckerboardDetector::Detect(const cv::Mat& gray) const {
   RIGCAL_CHECK(gray.type() == CV_8UC1) << "CheckerboardDetector needs an 8-bit grey image";
   DetectionResult result;
   for (const Board& board : boards_) {
-    const int rows = board.Rows(), cols = board.Cols();
-    const cv::Size pattern(cols, rows);
-    std::vector<cv::Point2f> pts;
-    bool found = false;
-    if (options_.method != CheckerboardMethod::kSectorBased) {
-      found = cv::findChessboardCorners(gray, pattern, pts,
-                                        cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-      // cornerSubPix here only without rigcal's fit, which starts from the
-      // classic detector's corners as they come (cornerSubPix first cost
-      // more than the fit itself) and falls back to cornerSubPix below for
-      // the corners whose fit fails.
-      if (found && !options_.refine_corners) CornerSubPix(gray, rows, cols, &pts);
-    }
+    Grid grid, ordered;
     bool sector_based = false;
-    if (!found && options_.method != CheckerboardMethod::kClassic) {
-      sector_based = true;
-      found = cv::findChessboardCornersSB(gray, pattern, pts, cv::CALIB_CB_NORMALIZE_IMAGE);
-      if (!found) {
-        found = cv::findChessboardCornersSB(gray, pattern, pts,
-                                            cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE);
-      }
-    }
-    if (!found || static_cast<int>(pts.size()) != rows * cols) continue;
-    Grid g(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) g[i] = Eigen::Vector2d(pts[i].x, pts[i].y);
-
-    // Candidate orderings with the board's front facing the camera.
-    std::vector<Grid> candidates;
-    for (int t = 0; t < (rows == cols ? 2 : 1); ++t) {
-      for (int fr = 0; fr < 2; ++fr) {
-        for (int fc = 0; fc < 2; ++fc) {
-          Grid q = Reorder(g, rows, cols, Ordering{t == 1, fr == 1, fc == 1});
-          Eigen::Vector2d ex, ey;
-          Axes(q, rows, cols, &ex, &ey);
-          if (ex.x() * ey.y() - ex.y() * ey.x() < 0) candidates.push_back(std::move(q));
-        }
-      }
-    }
-    if (candidates.empty()) continue;
-    const bool ambiguous = CheckerboardOrientationAmbiguous(board);
-    size_t best = 0;
-    double best_score = -1e18;
-    for (size_t i = 0; i < candidates.size(); ++i) {
-      double score;
-      if (ambiguous) {
-        Eigen::Vector2d ex, ey;
-        Axes(candidates[i], rows, cols, &ex, &ey);
-        score = ex.x() / std::max(ex.norm(), 1e-9);  // x axis to the right
-      } else {
-        // The square outside corner 0 is black, the one outside the last corner white.
-        score = OuterSquareGrey(gray, candidates[i], cols, rows - 1, cols - 1) -
-                OuterSquareGrey(gray, candidates[i], cols, 0, 0);
-      }
-      if (score > best_score) {
-        best_score = score;
-        best = i;
-      }
-    }
-    const Grid& q = candidates[best];
-
-    BoardObservation obs;
-    obs.board_id = board.id();
-    obs.orientation_ambiguous = ambiguous;
-    CornerRefinementOptions ro;
-    ro.model = CornerModel::kXJunction;
-    ro.window_extent = options_.refine_extent;
-    ro.radius_px = options_.refine_max_radius_px;
-    std::vector<int> unrefined;  // corners whose fit failed
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        const int id = r * cols + c;
-        CornerObservation co;
-        co.corner_id = id;
-        co.pixel = q[id];
-        co.point_in_board = board.CornerPoint(id);
-        co.sigma_px = options_.unrefined_sigma_px;
-        if (options_.refine_corners) {
-          const Eigen::Vector2d e1 = c + 1 < cols ? q[id + 1] - q[id] : q[id] - q[id - 1];
-          const Eigen::Vector2d e2 = r + 1 < rows ? q[id + cols] - q[id] : q[id] - q[id - cols];
-          const CornerRefinementResult fit = RefineCorner(gray, q[id], e1, e2, ro);
-          if (fit.ok) {
-            co.pixel = fit.pixel;
-            co.sigma_px = std::max(fit.sigma_px, options_.min_sigma_px);
-          } else {
-            unrefined.push_back(id);
-          }
-        }
-        obs.corners.push_back(co);
-      }
-    }
-    if (!unrefined.empty() && !sector_based) {
-      // The classic detector's corners are no sub-pixel estimates: cornerSubPix
-      // for those the fit could not refine.
-      std::vector<cv::Point2f> fallback;
-      for (int id : unrefined) fallback.emplace_back(static_cast<float>(q[id].x()), static_cast<float>(q[id].y()));
-      CornerSubPix(gray, rows, cols, &fallback, &q);
-      for (size_t i = 0; i < unrefined.size(); ++i)
-        obs.corners[unrefined[i]].pixel = Eigen::Vector2d(fallback[i].x, fallback[i].y);
-    }
-    if (ambiguous) {
+    if (!FindCornerGrid(gray, board, options_, &grid, &sector_based)) continue;
+    if (!OrderCornerGrid(gray, board, grid, &ordered)) continue;
+    BoardObservation obs = RefinedObservation(gray, board, options_, ordered, sector_based);
+    if (obs.orientation_ambiguous) {
       result.warnings.push_back(
-          "checkerboard " + std::to_string(board.id()) + " (" + std::to_string(cols) + "x" +
-          std::to_string(rows) + " inner corners) looks the same rotated by 180 degrees (rows + cols " +
-          "even): its ids are chosen from the view and checked across cameras; a board with rows + "
-          "cols odd avoids this");
+          "checkerboard " + std::to_string(board.id()) + " (" + std::to_string(board.Cols()) +
+          "x" + std::to_string(board.Rows()) +
+          " inner corners) looks the same rotated by 180 degrees (rows + cols even): its ids "
+          "are chosen from the view and checked across cameras; a board with rows + cols odd "
+          "avoids this");
     }
     result.boards.push_back(std::move(obs));
   }
@@ -318,6 +354,184 @@ class LabelForest {
   int m_;
 };
 
+// One camera's observation of an ambiguous board: a node of the label graph.
+struct OrientationNode {
+  int cam;
+  std::string frame_id;
+  BoardObservation* obs;
+  double angle;  // AngleOf
+};
+
+// The observations of one ambiguous board, per camera in frame order and per frame.
+struct OrientationGraph {
+  std::vector<OrientationNode> nodes;
+  std::vector<std::vector<int>> by_cam;              // node indices in frame order
+  std::map<std::string, std::vector<int>> by_frame;  // frame id -> node per camera (-1: none)
+};
+
+OrientationGraph CollectOrientationNodes(const Board& board,
+                                         std::vector<CameraObservations>* cameras) {
+  const int num_cams = static_cast<int>(cameras->size());
+  OrientationGraph g;
+  g.by_cam.resize(num_cams);
+  for (int c = 0; c < num_cams; ++c) {
+    std::vector<FrameObservations*> frames;
+    for (auto& f : (*cameras)[c].frames) frames.push_back(&f);
+    std::stable_sort(frames.begin(), frames.end(),
+                     [](const FrameObservations* a, const FrameObservations* b) {
+                       return NaturalLess(a->frame_id, b->frame_id);
+                     });
+    for (FrameObservations* f : frames) {
+      for (auto& b : f->result.boards) {
+        if (b.board_id != board.id() || b.corners.empty()) continue;
+        const int i = static_cast<int>(g.nodes.size());
+        g.nodes.push_back({c, f->frame_id, &b, AngleOf(b, board)});
+        g.by_cam[c].push_back(i);
+        auto& v = g.by_frame[f->frame_id];
+        v.resize(num_cams, -1);
+        v[c] = i;
+      }
+    }
+  }
+  return g;
+}
+
+// Typical angle of camera c2's view minus camera c1's, modulo the step (circular mean of m
+// times the differences), per camera pair that sees the board in some frame.
+std::map<std::pair<int, int>, double> TypicalAngleDifferences(const OrientationGraph& g,
+                                                              int num_cams, int m) {
+  std::map<std::pair<int, int>, double> delta;
+  for (int c1 = 0; c1 < num_cams; ++c1) {
+    for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
+      double sx = 0, sy = 0;
+      int n = 0;
+      for (auto& [id, v] : g.by_frame) {
+        if (v[c1] < 0 || v[c2] < 0) continue;
+        const double a = Wrap(g.nodes[v[c2]].angle - g.nodes[v[c1]].angle);
+        sx += std::cos(m * a);
+        sy += std::sin(m * a);
+        ++n;
+      }
+      if (n > 0) delta[{c1, c2}] = std::atan2(sy, sx) / m;
+    }
+  }
+  return delta;
+}
+
+// Evidence: label(y) - label(x) = d with its residual.
+struct OrientationLink {
+  int x, y, d;
+  double residual;
+  bool across;  // across cameras (else over time)
+};
+
+// The clear-cut links (residual below a quarter step), across cameras first, each kind from
+// the most clear-cut on.
+std::vector<OrientationLink> OrientationLinks(const OrientationGraph& g, int num_cams,
+                                              double step,
+                                              const std::map<std::pair<int, int>, double>& delta) {
+  std::vector<OrientationLink> links;
+  auto add_link = [&](int x, int y, double expected, bool across) {
+    // After labelling, angle(y) + d_y step - angle(x) - d_x step = expected.
+    const double off = Wrap(expected - (g.nodes[y].angle - g.nodes[x].angle));
+    const int d = static_cast<int>(std::lround(off / step));
+    const double residual = std::abs(Wrap(off - d * step));
+    if (residual < step / 4) links.push_back({x, y, d, residual, across});
+  };
+  for (int c = 0; c < num_cams; ++c) {
+    for (size_t i = 1; i < g.by_cam[c].size(); ++i) {
+      add_link(g.by_cam[c][i - 1], g.by_cam[c][i], 0.0, false);
+    }
+  }
+  for (auto& [id, v] : g.by_frame) {
+    for (int c1 = 0; c1 < num_cams; ++c1) {
+      for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
+        if (v[c1] < 0 || v[c2] < 0) continue;
+        add_link(v[c1], v[c2], delta.at({c1, c2}), true);
+      }
+    }
+  }
+  // Across cameras first (a rig's cameras keep their angle whatever the
+  // motion; a camera's neighbouring frames only if the motion is slow).
+  std::stable_sort(links.begin(), links.end(), [](const OrientationLink& a, const OrientationLink& b) {
+    return a.across != b.across ? a.across : a.residual < b.residual;
+  });
+  return links;
+}
+
+// Applies the links that do not contradict those before (the count of those that do goes to
+// *contradicted), then turns every group of linked observations by the common turn that puts
+// its x axes most to the right. The group root of each node goes to *root; returns the
+// number of observations re-ordered.
+int LabelAndTurn(const Board& board, int m, double step, const std::vector<OrientationLink>& links,
+                 OrientationGraph* g, std::vector<int>* root, int* contradicted) {
+  const int turns_per_step = m == 4 ? 1 : 2;  // RotateIds quarter turns per step
+  std::vector<OrientationNode>& nodes = g->nodes;
+  LabelForest forest(static_cast<int>(nodes.size()), m);
+  *contradicted = 0;
+  for (const OrientationLink& l : links) *contradicted += !forest.Join(l.x, l.y, l.d);
+  std::map<int, std::vector<double>> score;  // root -> per turn k: sum of cos(angle)
+  std::vector<int> label(nodes.size());
+  root->assign(nodes.size(), 0);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    (*root)[i] = forest.Find(static_cast<int>(i), &label[i]);
+    auto& sc = score[(*root)[i]];
+    sc.resize(m, 0.0);
+    for (int k = 0; k < m; ++k) sc[k] += std::cos(nodes[i].angle + (label[i] + k) * step);
+  }
+  int reordered = 0;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const auto& sc = score[(*root)[i]];
+    const int k0 = static_cast<int>(std::max_element(sc.begin(), sc.end()) - sc.begin());
+    const int k = (label[i] + k0) % m;
+    if (k != 0) {
+      RotateIds(board, turns_per_step * k, nodes[i].obs);
+      nodes[i].angle = AngleOf(*nodes[i].obs, board);
+      ++reordered;
+    }
+  }
+  return reordered;
+}
+
+// Clears this board's corners in every camera of the frames whose cameras still disagree;
+// returns how many frames.
+int DropInconsistentFrames(const std::map<std::pair<int, int>, double>& delta, int num_cams,
+                           double step, OrientationGraph* g) {
+  int dropped = 0;
+  for (auto& [id, v] : g->by_frame) {
+    bool consistent = true;
+    for (int c1 = 0; c1 < num_cams; ++c1) {
+      for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
+        if (v[c1] < 0 || v[c2] < 0) continue;
+        const double rest =
+            Wrap(g->nodes[v[c2]].angle - g->nodes[v[c1]].angle - delta.at({c1, c2}));
+        if (std::abs(rest) > step / 4) consistent = false;
+      }
+    }
+    if (consistent) continue;
+    for (int c = 0; c < num_cams; ++c) {
+      if (v[c] >= 0) g->nodes[v[c]].obs->corners.clear();
+    }
+    ++dropped;
+  }
+  return dropped;
+}
+
+// Removes the observations emptied above (a frame left without boards is kNoBoard).
+void RemoveEmptiedObservations(std::vector<CameraObservations>* cameras) {
+  for (auto& cam : *cameras) {
+    for (auto& f : cam.frames) {
+      auto& bs = f.result.boards;
+      bs.erase(std::remove_if(bs.begin(), bs.end(),
+                              [](const BoardObservation& b) { return b.corners.empty(); }),
+               bs.end());
+      if (bs.empty() && f.result.status == DetectionStatus::kOk) {
+        f.result.status = DetectionStatus::kNoBoard;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 // Every observation of an ambiguous board gets a label k (it is re-ordered by
@@ -344,136 +558,24 @@ std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& target
   for (const Board& board : targets.boards()) {
     if (!CheckerboardOrientationAmbiguous(board)) continue;
     const int m = board.Rows() == board.Cols() ? 4 : 2;  // symmetry order
-    const int turns_per_step = m == 4 ? 1 : 2;           // RotateIds quarter turns per step
     const double step = 2 * M_PI / m;
-    struct Obs {
-      int cam;
-      std::string frame_id;
-      BoardObservation* obs;
-      double angle;
-    };
-    std::vector<Obs> nodes;
-    std::vector<std::vector<int>> by_cam(num_cams);  // node indices in frame order
-    std::map<std::string, std::vector<int>> by_frame;  // frame id -> node per camera (-1: none)
-    for (int c = 0; c < num_cams; ++c) {
-      std::vector<FrameObservations*> frames;
-      for (auto& f : (*cameras)[c].frames) frames.push_back(&f);
-      std::stable_sort(frames.begin(), frames.end(), [](const FrameObservations* a, const FrameObservations* b) {
-        return NaturalLess(a->frame_id, b->frame_id);
-      });
-      for (FrameObservations* f : frames) {
-        for (auto& b : f->result.boards) {
-          if (b.board_id != board.id() || b.corners.empty()) continue;
-          const int i = static_cast<int>(nodes.size());
-          nodes.push_back({c, f->frame_id, &b, AngleOf(b, board)});
-          by_cam[c].push_back(i);
-          auto& v = by_frame[f->frame_id];
-          v.resize(num_cams, -1);
-          v[c] = i;
-        }
-      }
-    }
-    if (nodes.empty()) continue;
-    // Typical angle of camera c2's view minus camera c1's, modulo the step
-    // (circular mean of m times the differences), per camera pair.
-    std::map<std::pair<int, int>, double> delta;
-    for (int c1 = 0; c1 < num_cams; ++c1) {
-      for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
-        double sx = 0, sy = 0;
-        int n = 0;
-        for (auto& [id, v] : by_frame) {
-          if (v[c1] < 0 || v[c2] < 0) continue;
-          const double a = Wrap(nodes[v[c2]].angle - nodes[v[c1]].angle);
-          sx += std::cos(m * a);
-          sy += std::sin(m * a);
-          ++n;
-        }
-        if (n > 0) delta[{c1, c2}] = std::atan2(sy, sx) / m;
-      }
-    }
-    // Evidence: label(y) - label(x) = d with its residual.
-    struct Link {
-      int x, y, d;
-      double residual;
-      bool across;  // across cameras (else over time)
-    };
-    std::vector<Link> links;
-    auto add_link = [&](int x, int y, double expected, bool across) {
-      // After labelling, angle(y) + d_y step - angle(x) - d_x step = expected.
-      const double off = Wrap(expected - (nodes[y].angle - nodes[x].angle));
-      const int d = static_cast<int>(std::lround(off / step));
-      const double residual = std::abs(Wrap(off - d * step));
-      if (residual < step / 4) links.push_back({x, y, d, residual, across});
-    };
-    for (int c = 0; c < num_cams; ++c)
-      for (size_t i = 1; i < by_cam[c].size(); ++i) add_link(by_cam[c][i - 1], by_cam[c][i], 0.0, false);
-    for (auto& [id, v] : by_frame) {
-      for (int c1 = 0; c1 < num_cams; ++c1) {
-        for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
-          if (v[c1] < 0 || v[c2] < 0) continue;
-          add_link(v[c1], v[c2], delta.at({c1, c2}), true);
-        }
-      }
-    }
-    // Across cameras first (a rig's cameras keep their angle whatever the
-    // motion; a camera's neighbouring frames only if the motion is slow).
-    std::stable_sort(links.begin(), links.end(), [](const Link& a, const Link& b) {
-      return a.across != b.across ? a.across : a.residual < b.residual;
-    });
-    LabelForest forest(static_cast<int>(nodes.size()), m);
+    OrientationGraph g = CollectOrientationNodes(board, cameras);
+    if (g.nodes.empty()) continue;
+    const std::map<std::pair<int, int>, double> delta = TypicalAngleDifferences(g, num_cams, m);
+    const std::vector<OrientationLink> links = OrientationLinks(g, num_cams, step, delta);
+    std::vector<int> root;
     int contradicted = 0;
-    for (const Link& l : links) contradicted += !forest.Join(l.x, l.y, l.d);
-    // Per group: the common turn that puts the x axes most to the right.
-    std::map<int, std::vector<double>> score;  // root -> per turn k: sum of cos(angle)
-    std::vector<int> label(nodes.size());
-    std::vector<int> root(nodes.size());
-    for (size_t i = 0; i < nodes.size(); ++i) {
-      root[i] = forest.Find(static_cast<int>(i), &label[i]);
-      auto& sc = score[root[i]];
-      sc.resize(m, 0.0);
-      for (int k = 0; k < m; ++k) sc[k] += std::cos(nodes[i].angle + (label[i] + k) * step);
-    }
-    int reordered = 0;
-    for (size_t i = 0; i < nodes.size(); ++i) {
-      const auto& sc = score[root[i]];
-      const int k0 = static_cast<int>(std::max_element(sc.begin(), sc.end()) - sc.begin());
-      const int k = (label[i] + k0) % m;
-      if (k != 0) {
-        RotateIds(board, turns_per_step * k, nodes[i].obs);
-        nodes[i].angle = AngleOf(*nodes[i].obs, board);
-        ++reordered;
-      }
-    }
+    const int reordered = LabelAndTurn(board, m, step, links, &g, &root, &contradicted);
     // Groups per camera: more than one means a camera's orientation could not
     // be followed across some gap (too large a turn between observations).
     int breaks = 0;
-    for (int c = 0; c < num_cams; ++c)
-      for (size_t i = 1; i < by_cam[c].size(); ++i) breaks += root[by_cam[c][i]] != root[by_cam[c][i - 1]];
-    // Frames whose cameras still disagree lose this board everywhere.
-    int dropped = 0;
-    for (auto& [id, v] : by_frame) {
-      bool consistent = true;
-      for (int c1 = 0; c1 < num_cams; ++c1) {
-        for (int c2 = c1 + 1; c2 < num_cams; ++c2) {
-          if (v[c1] < 0 || v[c2] < 0) continue;
-          const double rest = Wrap(nodes[v[c2]].angle - nodes[v[c1]].angle - delta.at({c1, c2}));
-          if (std::abs(rest) > step / 4) consistent = false;
-        }
-      }
-      if (consistent) continue;
-      for (int c = 0; c < num_cams; ++c)
-        if (v[c] >= 0) nodes[v[c]].obs->corners.clear();
-      ++dropped;
-    }
-    // Remove emptied observations.
-    for (auto& cam : *cameras) {
-      for (auto& f : cam.frames) {
-        auto& bs = f.result.boards;
-        bs.erase(std::remove_if(bs.begin(), bs.end(), [](const BoardObservation& b) { return b.corners.empty(); }),
-                 bs.end());
-        if (bs.empty() && f.result.status == DetectionStatus::kOk) f.result.status = DetectionStatus::kNoBoard;
+    for (int c = 0; c < num_cams; ++c) {
+      for (size_t i = 1; i < g.by_cam[c].size(); ++i) {
+        breaks += root[g.by_cam[c][i]] != root[g.by_cam[c][i - 1]];
       }
     }
+    const int dropped = DropInconsistentFrames(delta, num_cams, step, &g);
+    RemoveEmptiedObservations(cameras);
     std::ostringstream s;
     s << "checkerboard " << board.id() << " is orientation-ambiguous (rows + cols even): " << reordered
       << " view(s) re-ordered to agree with the camera's neighbouring frames and with the other cameras, "

@@ -38,30 +38,34 @@ double SampleCell(const cv::Mat& gray, const Homography& h, double cx, double cy
   return sum / n;
 }
 
-}  // namespace
+// The grey levels of a tag's cells, printed orientation, and the levels that tell black from
+// white: its border cells and samples just outside the square.
+struct TagCells {
+  int w = 0;                 // cells across the black square
+  std::vector<double> cell;  // cell[row * w + col]
+  std::vector<double> black, white;
+};
 
-TagDecodeResult DecodeTag(const cv::Mat& gray, const std::array<Eigen::Vector2d, 4>& corners,
-                          int border_bits, int max_hamming, double min_contrast,
-                          int expected_code) {
-  const Tag36h11Codes& codes = Tag36h11Codes::Get();
-  const int w = 6 + 2 * border_bits;  // cells across the black square
+// Samples every cell once with corners[0] as the tag's corner 0 (the other rotations permute
+// the cells). False when the homography fails or a cell or too little of the surround is
+// off the image.
+bool SampleTagCells(const cv::Mat& gray, const std::array<Eigen::Vector2d, 4>& corners,
+                    int border_bits, TagCells* t) {
+  const int w = 6 + 2 * border_bits;
   const double width = w;
   static const std::vector<Eigen::Vector2d> kUnit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  TagDecodeResult best;
-  // Sample every cell once with corners[0] as the tag's corner 0; the other
-  // rotations permute the cells.
   std::vector<Eigen::Vector2d> image_pts(corners.begin(), corners.end());
   Homography h;
-  if (!FitHomography(kUnit, image_pts, &h)) return best;
-  std::vector<double> cell(w * w, -1.0);  // cell[row * w + col], printed orientation
-  std::vector<double> black, white;
+  if (!FitHomography(kUnit, image_pts, &h)) return false;
+  t->w = w;
+  t->cell.assign(w * w, -1.0);
   for (int j = 0; j < w; ++j) {
     for (int i = 0; i < w; ++i) {
       const bool border = std::min({i, j, w - 1 - i, w - 1 - j}) < border_bits;
       const double v = SampleCell(gray, h, i + 0.5, j + 0.5, width);
-      if (v < 0) return best;
-      cell[j * w + i] = v;
-      if (border) black.push_back(v);
+      if (v < 0) return false;
+      t->cell[j * w + i] = v;
+      if (border) t->black.push_back(v);
     }
   }
   // White level: just outside the square, away from its corners (the Kalibr
@@ -71,28 +75,23 @@ TagDecodeResult DecodeTag(const cv::Mat& gray, const std::array<Eigen::Vector2d,
                               {width + 0.6, i + 0.5}};
     for (const auto& q : pos) {
       const double v = SampleCell(gray, h, q[0], q[1], width);
-      if (v >= 0) white.push_back(v);  // may be off the image near its edge
+      if (v >= 0) t->white.push_back(v);  // may be off the image near its edge
     }
   }
-  if (white.size() < 4) return best;
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  const double black_level = median(black), white_level = median(white);
-  const double contrast = white_level - black_level;
-  if (contrast < min_contrast) return best;
-  const double threshold = 0.5 * (black_level + white_level);
-  // The border must read black and the surround white (a few misreads from
-  // blur near the corners are tolerated).
-  int bad = 0;
-  for (double v : black) bad += v > threshold;
-  for (double v : white) bad += v < threshold;
-  if (bad > static_cast<int>(0.1 * (black.size() + white.size()))) return best;
+  return t->white.size() >= 4;
+}
 
-  // Sharpen the data cells against blur (as apriltag 3's decode_sharpening):
-  // on small tags a lone cell takes much of its neighbours' level.
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The data cells sharpened against blur (as apriltag 3's decode_sharpening): on small tags a
+// lone cell takes much of its neighbours' level.
+std::vector<double> SharpenedCells(const TagCells& t, int border_bits) {
   constexpr double kSharpening = 0.25;
+  const int w = t.w;
+  const std::vector<double>& cell = t.cell;
   std::vector<double> sharp(cell);
   for (int j = border_bits; j < w - border_bits; ++j) {
     for (int i = border_bits; i < w - border_bits; ++i) {
@@ -101,27 +100,60 @@ TagDecodeResult DecodeTag(const cv::Mat& gray, const std::array<Eigen::Vector2d,
       sharp[j * w + i] = cell[j * w + i] + kSharpening * lap;
     }
   }
+  return sharp;
+}
+
+// The code word read in the frame whose corner 0 is corners[rotation], and its mean margin
+// from the threshold per bit, in units of the contrast.
+uint64_t ReadWord(const Tag36h11Codes& codes, const std::vector<double>& sharp, int w,
+                  int border_bits, int rotation, double threshold, double contrast,
+                  double* margin_out) {
+  uint64_t word = 0;
+  double margin = 0.0;
+  for (int b = 0; b < codes.NumBits(); ++b) {
+    // Cell (i, j) of the frame whose corner 0 is corners[rotation]; each
+    // quarter turn maps (i, j) to (j, w - 1 - i) of the previous frame.
+    int i = codes.BitX(b) + border_bits, j = codes.BitY(b) + border_bits;
+    for (int r = 0; r < rotation; ++r) {
+      const int ni = j, nj = w - 1 - i;
+      i = ni;
+      j = nj;
+    }
+    const double v = sharp[j * w + i];
+    word = (word << 1) | (v > threshold ? 1u : 0u);
+    margin += std::abs(v - threshold);
+  }
+  *margin_out = margin / (codes.NumBits() * contrast);
+  return word;
+}
+
+}  // namespace
+
+TagDecodeResult DecodeTag(const cv::Mat& gray, const std::array<Eigen::Vector2d, 4>& corners,
+                          int border_bits, int max_hamming, double min_contrast,
+                          int expected_code) {
+  const Tag36h11Codes& codes = Tag36h11Codes::Get();
+  TagDecodeResult best;
+  TagCells t;
+  if (!SampleTagCells(gray, corners, border_bits, &t)) return best;
+  const double black_level = Median(t.black), white_level = Median(t.white);
+  const double contrast = white_level - black_level;
+  if (contrast < min_contrast) return best;
+  const double threshold = 0.5 * (black_level + white_level);
+  // The border must read black and the surround white (a few misreads from
+  // blur near the corners are tolerated).
+  int bad = 0;
+  for (double v : t.black) bad += v > threshold;
+  for (double v : t.white) bad += v < threshold;
+  if (bad > static_cast<int>(0.1 * (t.black.size() + t.white.size()))) return best;
+
+  const std::vector<double> sharp = SharpenedCells(t, border_bits);
   const int num_rotations = expected_code >= 0 ? 1 : 4;
   uint64_t words[4];
   double margins[4];
   for (int rotation = 0; rotation < num_rotations; ++rotation) {
-    uint64_t word = 0;
-    double margin = 0.0;
-    for (int b = 0; b < codes.NumBits(); ++b) {
-      // Cell (i, j) of the frame whose corner 0 is corners[rotation]; each
-      // quarter turn maps (i, j) to (j, w - 1 - i) of the previous frame.
-      int i = codes.BitX(b) + border_bits, j = codes.BitY(b) + border_bits;
-      for (int r = 0; r < rotation; ++r) {
-        const int ni = j, nj = w - 1 - i;
-        i = ni;
-        j = nj;
-      }
-      const double v = sharp[j * w + i];
-      word = (word << 1) | (v > threshold ? 1u : 0u);
-      margin += std::abs(v - threshold);
-    }
-    words[rotation] = word;
-    margins[rotation] = margin / (codes.NumBits() * contrast);
+    words[rotation] = ReadWord(codes, sharp, t.w, border_bits, rotation, threshold, contrast,
+                               &margins[rotation]);
   }
   auto take = [&](int rotation, int id, int hamming) {
     best.code_index = id;
