@@ -17,7 +17,7 @@
 
 #include "rig_problem.h"
 #include "rigcal/geometry/se3_manifold.h"
-#include "rigcal/data/dataset.h"
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_cost.h"
 
 namespace rigcal {
@@ -231,11 +231,9 @@ std::map<std::string, int> InitializeProblem(const std::vector<Camera>& cameras,
   for (int k = 0; k < n; ++k) {
     data->T_cam_cam0[k] = PackRigid3(k == 0 ? Rigid3::Identity() : initial.T_cam_cam0[k]);
   }
-  std::set<std::string, bool (*)(const std::string&, const std::string&)> frame_set(NaturalLess);
-  for (const CameraObservations& obs : observations) {
-    for (const FrameObservations& f : obs.frames) frame_set.insert(f.frame_id);
-  }
-  data->frame_ids.assign(frame_set.begin(), frame_set.end());
+  // The frame table of the pose level (data/frame_sync.h): every camera's frame ids, once,
+  // in natural order.
+  data->frame_ids = SynchronizeFrames(observations).frame_ids;
   std::map<std::string, int> frame_index;
   for (size_t f = 0; f < data->frame_ids.size(); ++f) frame_index[data->frame_ids[f]] = f;
   return frame_index;

@@ -1,6 +1,8 @@
 // Frame synchronisation across cameras by frame id (the image stem,
 // README, "Conventions"), and pairing of two cameras' board poses by frame for the
-// estimators (data/measurements.h).
+// estimators (data/measurements.h). SynchronizeFrames' frame_ids is rigcal's frame table:
+// the pose level pairs frames in its order and the rig bundle adjustment indexes its
+// frames by it.
 #pragma once
 
 #include <string>
