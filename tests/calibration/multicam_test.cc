@@ -68,6 +68,15 @@ const Json* FindEdge(const Json& rig, const std::string& a, const std::string& b
   return nullptr;
 }
 
+// Detections of the surround scene (render/observe.h) with pixel noise `sigma_px`.
+CalibrationInput SurroundDetections(const Scene& scene, double sigma_px, uint64_t seed) {
+  CalibrationInput input;
+  input.dataset = "surround (detections)";
+  input.targets = scene.targets;
+  input.cameras = ObserveScene(scene, MakeTrajectory(scene), sigma_px, seed);
+  return input;
+}
+
 TEST(MultiCamera, SurroundRigJointSolutionWithinToleranceOfTheTruth) {
   const std::string set = Rendered("surround_aprilgrid");
   const std::string out = testing::MakeTempDir("multicam_surround");
@@ -235,10 +244,7 @@ TEST(MultiCamera, OneCameraIsAnIntrinsicsCalibration) {
 // instant with the others: it cannot be connected; the report says why and refuses.
 TEST(MultiCamera, CameraWithoutCommonFramesIsDiagnosedNotGuessed) {
   const Scene scene = ReadSceneYaml(TestImages("surround_aprilgrid") + "/scene.yaml");
-  CalibrationInput input;
-  input.dataset = "surround (detections)";
-  input.targets = scene.targets;
-  input.cameras = ObserveScene(scene, MakeTrajectory(scene), 0.1, 5);
+  CalibrationInput input = SurroundDetections(scene, 0.1, 5);
   for (FrameObservations& f : input.cameras[3].frames) f.frame_id += "1";  // other instants
   CalibrateOptions options;
   options.intrinsics = scene.camchain;
@@ -334,10 +340,7 @@ TEST(MultiCamera, JointCovarianceNeesIsInItsChiSquareBand) {
 // and the model, odometry and board-copies choices as given.
 TEST(MultiCamera, ReportKeepsItsResolvedOptions) {
   const Scene scene = ReadSceneYaml(TestImages("surround_aprilgrid") + "/scene.yaml");
-  CalibrationInput input;
-  input.dataset = "surround (detections)";
-  input.targets = scene.targets;
-  input.cameras = ObserveScene(scene, MakeTrajectory(scene), 0.15, 1701);
+  const CalibrationInput input = SurroundDetections(scene, 0.15, 1701);
   CalibrateOptions options;
   options.num_threads = 0;  // all cores
   options.model = ExtrinsicModel::kA;
@@ -358,7 +361,9 @@ TEST(MultiCamera, ReportKeepsItsResolvedOptions) {
     const bool usable = a != nullptr && a->status == ModelStatus::kOk;
     with_a += usable ? 1 : 0;
     EXPECT_EQ(p.recommended.has_value(), usable) << p.recommendation;
-    if (usable) EXPECT_EQ(*p.recommended, ExtrinsicModel::kA) << p.recommendation;
+    if (usable) {
+      EXPECT_EQ(*p.recommended, ExtrinsicModel::kA) << p.recommendation;
+    }
   }
   EXPECT_GE(with_a, 3);  // the surround's neighbours share boards
 }
