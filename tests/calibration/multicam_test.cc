@@ -339,6 +339,10 @@ TEST(MultiCamera, JointCovarianceNeesIsInItsChiSquareBand) {
 // The report keeps the options it was made with, resolved: the thread count actually used,
 // and the model, odometry and board-copies choices as given.
 TEST(MultiCamera, ReportKeepsItsResolvedOptions) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a full 4-camera calibration; CameraWithoutCommonFramesIsDiagnosedNotGuessed "
+                  "runs the same path under the sanitizers";
+#endif
   const Scene scene = ReadSceneYaml(TestImages("surround_aprilgrid") + "/scene.yaml");
   const CalibrationInput input = SurroundDetections(scene, 0.15, 1701);
   CalibrateOptions options;
