@@ -112,9 +112,10 @@ struct RigBundleAdjustmentOptions {
   void Check() const;
 };
 
-// Starting values. T_cam_cam0 is required (one per camera, entry 0 ignored); the maps may be
-// empty: missing board-to-board transforms and board poses are initialised from planar PnP of
-// each view chained through the extrinsics (a frame seen only by camera k gets
+// Starting values. T_cam_cam0 and board_poses are required (one per camera; entry 0 of
+// T_cam_cam0 ignored); the maps may be empty: missing board-to-board transforms and frame
+// poses are initialised from each view's single-view pose (board_poses) chained through the
+// extrinsics (a frame seen only by camera k gets
 // T_cam0_ref = T_camk_cam0^-1 T_camk_board T_ref_board^-1).
 struct RigInitialGuess {
   std::vector<Rigid3> T_cam_cam0;        // T_camk_cam0, e.g. from InitializeRigExtrinsics
