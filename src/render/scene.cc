@@ -113,7 +113,8 @@ void ReadTargets(const StrictMap& top, const std::string& source, const std::str
                        "is " + std::to_string(id) + "; the target has no board with this id");
     }
     if (by_id.count(id)) throw InputError(source, field + ".id", "board " + std::to_string(id) + " given twice");
-    SceneBoard sb{*board, {}, ReadPose(entry.Get("T_world_board"), source, field + ".T_world_board")};
+    SceneBoard sb{*board, {}, ReadPose(entry.Get("T_world_board"), source, field + ".T_world_board"),
+                  {}, -1, Rigid3()};
     if (board->IsAprilGrid() && board->aprilgrid().tag_border_bits == 1) {
       sb.texture.flavour = BoardFlavour::kAprilTag;  // the target's 1-bit border
     }
