@@ -33,12 +33,11 @@ std::string Describe(const YAML::Node& node) {
   throw InputError(source, field, "is " + Describe(node) + LineOf(node) + "; expected " + expected);
 }
 
-}  // namespace
-
-YAML::Node LoadYaml(const std::string& text, const std::string& source) {
-  YAML::Node root;
+// Parses YAML text once. Throws InputError(source, "", ...) with yaml-cpp's line and column
+// on a syntax error.
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(source, "",
                      "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
@@ -46,7 +45,15 @@ YAML::Node LoadYaml(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw InputError(source, "", std::string("cannot parse YAML: ") + e.what());
   }
-  if (!root.IsDefined() || root.IsNull()) {
+}
+
+bool IsEmptyDocument(const YAML::Node& root) { return !root.IsDefined() || root.IsNull(); }
+
+}  // namespace
+
+YAML::Node LoadYaml(const std::string& text, const std::string& source) {
+  const YAML::Node root = ParseYaml(text, source);
+  if (IsEmptyDocument(root)) {
     throw InputError(source, "", "the file is empty; expected a YAML mapping");
   }
   return root;
@@ -54,16 +61,9 @@ YAML::Node LoadYaml(const std::string& text, const std::string& source) {
 
 YAML::Node LoadYamlFile(const std::string& path, bool allow_empty) {
   const std::string text = ReadFileToString(path);
-  if (allow_empty) {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception&) {
-      return LoadYaml(text, path);  // the same syntax error message
-    }
-    if (!root.IsDefined() || root.IsNull()) return YAML::Node(YAML::NodeType::Null);
-  }
-  return LoadYaml(text, path);
+  if (!allow_empty) return LoadYaml(text, path);
+  const YAML::Node root = ParseYaml(text, path);
+  return IsEmptyDocument(root) ? YAML::Node(YAML::NodeType::Null) : root;
 }
 
 std::string LineOf(const YAML::Node& node) {
