@@ -12,6 +12,7 @@
 #include "rigcal/util/option_names.h"
 #include "rigcal/util/parallel.h"
 #include "rigcal/util/progress.h"
+#include "rigcal/util/enum_names.h"
 
 namespace rigcal {
 namespace {
@@ -317,17 +318,13 @@ const char* BoardCopiesName(BoardCopies copies) {
 }
 
 std::optional<OdometrySource> ParseOdometrySource(const std::string& name) {
-  for (OdometrySource s : {OdometrySource::kAuto, OdometrySource::kBoard, OdometrySource::kVisual}) {
-    if (name == OdometrySourceName(s)) return s;
-  }
-  return std::nullopt;
+  return ParseByName(name, {OdometrySource::kAuto, OdometrySource::kBoard, OdometrySource::kVisual},
+                     OdometrySourceName);
 }
 
 std::optional<BoardCopies> ParseBoardCopies(const std::string& name) {
-  for (BoardCopies c : {BoardCopies::kAuto, BoardCopies::kShared, BoardCopies::kPerCamera}) {
-    if (name == BoardCopiesName(c)) return c;
-  }
-  return std::nullopt;
+  return ParseByName(name, {BoardCopies::kAuto, BoardCopies::kShared, BoardCopies::kPerCamera},
+                     BoardCopiesName);
 }
 
 void CalibrateOptions::Check() const {

@@ -1,4 +1,5 @@
 #include "rigcal/estimation/extrinsic_model.h"
+#include "rigcal/util/enum_names.h"
 
 namespace rigcal {
 
@@ -27,10 +28,8 @@ const char* ExtrinsicModelEquation(ExtrinsicModel model) {
 }
 
 std::optional<ExtrinsicModel> ParseExtrinsicModel(const std::string& name) {
-  for (ExtrinsicModel m : {ExtrinsicModel::kA, ExtrinsicModel::kB, ExtrinsicModel::kC}) {
-    if (name == ExtrinsicModelName(m)) return m;
-  }
-  return std::nullopt;
+  return ParseByName(name, {ExtrinsicModel::kA, ExtrinsicModel::kB, ExtrinsicModel::kC},
+                     ExtrinsicModelName);
 }
 
 }  // namespace rigcal

@@ -10,6 +10,7 @@
 #include "rigcal/data/dataset.h"
 #include "rigcal/util/error.h"
 #include "rigcal/util/option_names.h"
+#include "rigcal/util/enum_names.h"
 
 namespace rigcal {
 namespace {
@@ -92,11 +93,8 @@ const char* MotionPairSelectionName(MotionPairSelection selection) {
 }
 
 std::optional<MotionPairSelection> ParseMotionPairSelection(const std::string& name) {
-  for (MotionPairSelection s :
-       {MotionPairSelection::kConsecutive, MotionPairSelection::kLargeRotation}) {
-    if (name == MotionPairSelectionName(s)) return s;
-  }
-  return std::nullopt;
+  return ParseByName(name, {MotionPairSelection::kConsecutive, MotionPairSelection::kLargeRotation},
+                     MotionPairSelectionName);
 }
 
 void BoardOdometryOptions::Check() const {
