@@ -12,6 +12,15 @@ function(rigcal_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
+# Test code is glue around the libraries it tests, which keep the build type's
+# flags: -O1 compiles a test file about 30% faster than -O3 (the suite's time
+# is spent inside the libraries), which matters for CI's two full builds.
+# Comes after CMAKE_CXX_FLAGS_<CONFIG> on the command line, so it wins.
+function(rigcal_set_test_flags target)
+  rigcal_set_warnings(${target})
+  target_compile_options(${target} PRIVATE -O1)
+endfunction()
+
 # rigcal_add_test(MODULE NAME SRCS x_test.cc DEPS rigcal_x)
 # Creates test executable <MODULE>_<NAME> registered with CTest as MODULE/NAME.
 function(rigcal_add_test module name)
@@ -19,7 +28,7 @@ function(rigcal_add_test module name)
   set(target ${module}_${name})
   add_executable(${target} ${ARG_SRCS})
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} rigcal_testing GTest::gtest)
-  rigcal_set_warnings(${target})
+  rigcal_set_test_flags(${target})
   target_compile_definitions(${target} PRIVATE
     RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}"
     RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}"

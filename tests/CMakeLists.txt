@@ -2,6 +2,7 @@ add_library(rigcal_testing STATIC testing/test_main.cc testing/test_util.cc)
 target_include_directories(rigcal_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(rigcal_testing PUBLIC rigcal_geometry GTest::gtest GTest::gmock)
 target_compile_definitions(rigcal_testing PRIVATE RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+rigcal_set_test_flags(rigcal_testing)
 
 # Full-length renders of the shipped scenes (test_images ships only their
 # first frames), made once per test run into the build tree by the product's

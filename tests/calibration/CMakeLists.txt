@@ -5,7 +5,7 @@ target_link_libraries(calibrate_test_util PUBLIC rigcal_cli rigcal_calibration
 target_compile_definitions(calibrate_test_util PRIVATE
   RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}" RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}"
   RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-rigcal_set_warnings(calibrate_test_util)
+rigcal_set_test_flags(calibrate_test_util)
 
 rigcal_add_test(calibration calibrate_command_test
   SRCS calibrate_command_test.cc ${PROJECT_SOURCE_DIR}/tests/pose/pose_test_util.cc

@@ -6,7 +6,7 @@ target_link_libraries(rigcal_detection_testing PUBLIC rigcal_detection rigcal_bo
 target_compile_definitions(rigcal_detection_testing PRIVATE
   RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}"
   RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}")
-rigcal_set_warnings(rigcal_detection_testing)
+rigcal_set_test_flags(rigcal_detection_testing)
 
 rigcal_add_test(detection corner_refinement_test SRCS corner_refinement_test.cc
   DEPS rigcal_detection)

@@ -5,7 +5,7 @@
 add_library(rigcal_odometry_testing STATIC textured_room.cc vo_test_util.cc)
 target_link_libraries(rigcal_odometry_testing PUBLIC rigcal_odometry rigcal_testing ${OpenCV_LIBS})
 target_include_directories(rigcal_odometry_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-rigcal_set_warnings(rigcal_odometry_testing)
+rigcal_set_test_flags(rigcal_odometry_testing)
 
 rigcal_add_test(odometry visual_odometry_test SRCS visual_odometry_test.cc
   DEPS rigcal_odometry_testing)

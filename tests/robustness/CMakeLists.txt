@@ -6,7 +6,7 @@ target_link_libraries(rigcal_robustness_testing PUBLIC rigcal_cli rigcal_util ri
   nlohmann_json::nlohmann_json GTest::gtest)
 target_compile_definitions(rigcal_robustness_testing PRIVATE
   RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}")
-rigcal_set_warnings(rigcal_robustness_testing)
+rigcal_set_test_flags(rigcal_robustness_testing)
 
 rigcal_add_test(robustness bad_input_test SRCS bad_input_test.cc
   DEPS rigcal_robustness_testing rigcal_io ${OpenCV_LIBS})
