@@ -393,9 +393,11 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   report.times.intrinsics_s = SecondsSince(t_intrinsics);
 
   const Clock::time_point t_extrinsics = Clock::now();
+  const FrameSynchronization frames = SynchronizeFrames(input.cameras);
   std::vector<internal::CameraState> camera_states(n);
   for (int i = 0; i < n; ++i) {
     camera_states[i].index = i;
+    camera_states[i].frames = &frames;
     camera_states[i].camera = &report.cameras[i].camera;
     camera_states[i].observations = &input.cameras[i];
     camera_states[i].poses = &poses[i];

@@ -95,7 +95,7 @@ namespace {
 // Model B on the first k and the last n - k measurements: the split where both halves fit
 // on their own, as a sentence; empty when there is none.
 std::string MovedBoardEvidence(const std::vector<PosePair>& pairs,
-                               const std::vector<std::string>& ids,
+                               const FrameSynchronization& frames,
                                const CalibrateOptions& options) {
   const int n = static_cast<int>(pairs.size());
   constexpr int kMinSide = 4;
@@ -116,7 +116,8 @@ std::string MovedBoardEvidence(const std::vector<PosePair>& pairs,
     if (score < best_score) best_score = score, best_k = k, best_first = f1, best_second = f2;
   }
   if (best_k < 0) return "";
-  const std::string before = ids.at(pairs[best_k - 1].frame), after = ids.at(pairs[best_k].frame);
+  const std::string& before = frames.frame_ids.at(pairs[best_k - 1].frame);
+  const std::string& after = frames.frame_ids.at(pairs[best_k].frame);
   char buf[400];
   std::snprintf(buf, sizeof(buf),
                 "a board that moved during the recording: between frames %s and %s; the "
@@ -219,7 +220,6 @@ void CheckMovedBoard(const CameraState& a, const CameraState& b, const Calibrate
                      Causes* c) {
   const CameraBoardPoses& pa = *a.poses;
   const CameraBoardPoses& pb = *b.poses;
-  std::vector<std::string> ids;
   int best_p = -1, best_q = -1;
   size_t best_n = 0;
   std::set<int> boards_a, boards_b;
@@ -234,7 +234,8 @@ void CheckMovedBoard(const CameraState& a, const CameraState& b, const Calibrate
   }
   const std::string moved =
       best_p < 0 ? ""
-                 : MovedBoardEvidence(MakePosePairs(pa, best_p, pb, best_q, &ids), ids, options);
+                 : MovedBoardEvidence(MakePosePairs(pa, best_p, pb, best_q, a.frames),
+                                      *a.frames, options);
   if (!moved.empty()) {
     c->found.push_back(moved);
   } else {

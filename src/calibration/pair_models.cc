@@ -163,10 +163,9 @@ ModelReport RunModelA(const TargetSet& targets, const CameraState& ca, const Cam
   std::vector<std::string> names;  // names[k]: the frame of pairs[k]
   for (const auto& [board, frames] : fa) {
     if (fb.count(board) == 0) continue;
-    std::vector<std::string> ids;
-    std::vector<PosePair> p = MakePosePairs(a, board, b, board, &ids);
+    std::vector<PosePair> p = MakePosePairs(a, board, b, board, ca.frames);
     pairs.insert(pairs.end(), p.begin(), p.end());
-    for (const PosePair& pp : p) names.push_back(ids.at(pp.frame));
+    for (const PosePair& pp : p) names.push_back(ca.frames->frame_ids.at(pp.frame));
   }
   m.num_measurements = static_cast<int>(pairs.size());
   if (static_cast<int>(pairs.size()) < kMinPosePairs) {
@@ -201,9 +200,9 @@ ModelReport RunModelB(const TargetSet& targets, const CameraState& ca, const Cam
     m.num_measurements = best_n;
     return m;
   }
-  std::vector<std::string> ids, names;
-  const std::vector<PosePair> pairs = MakePosePairs(a, best_p, b, best_q, &ids);
-  for (const PosePair& pp : pairs) names.push_back(ids.at(pp.frame));
+  std::vector<std::string> names;
+  const std::vector<PosePair> pairs = MakePosePairs(a, best_p, b, best_q, ca.frames);
+  for (const PosePair& pp : pairs) names.push_back(ca.frames->frame_ids.at(pp.frame));
   m.num_measurements = static_cast<int>(pairs.size());
   const Rigid3 X = SetEstimate(EstimateModelB(pairs, options.estimator_options), &m);
   ListRejected(names, &m);
@@ -231,10 +230,11 @@ ModelReport RunModelC(const CameraState& ca, const CameraState& cb,
     m.reason = "fewer than 3 frames with board poses in both cameras: no relative motions";
     return m;
   }
-  const ModelCInput in = MakeMotionPairs(a, best_p, b, best_q, options.odometry_options,
-                                         ca.intrinsics_cov, cb.intrinsics_cov);
+  const ModelCInput in = MakeMotionPairs(a, best_p, b, best_q, *ca.frames,
+                                         options.odometry_options, ca.intrinsics_cov,
+                                         cb.intrinsics_cov);
   m.num_measurements = static_cast<int>(in.motions.size());
-  m.frames_used = static_cast<int>(in.frame_ids.size());
+  m.frames_used = static_cast<int>(in.frames.size());
   m.frames_available = in.num_common_frames;
   if (m.frames_used < m.frames_available) {
     m.frame_selection = std::to_string(m.frames_used) + " of " +
@@ -253,7 +253,7 @@ ModelReport RunModelC(const CameraState& ca, const CameraState& cb,
   const Rigid3 X = SetEstimate(EstimateModelC(in.motions, options.estimator_options, in.joint), &m);
   std::vector<std::string> names;
   for (const MotionPair& mp : in.motions) {
-    names.push_back(in.frame_ids.at(mp.from) + "->" + in.frame_ids.at(mp.to));
+    names.push_back(ca.frames->frame_ids.at(mp.from) + "->" + ca.frames->frame_ids.at(mp.to));
   }
   ListRejected(names, &m);
   ApplyConsistencyGate(options, &m);

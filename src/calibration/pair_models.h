@@ -3,6 +3,7 @@
 #pragma once
 
 #include "rigcal/calibration/calibrate.h"
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/util/progress.h"
 #include "rigcal/pose/board_pose.h"
 #include "rigcal/calibration/calibration_report.h"
@@ -19,6 +20,9 @@ struct CameraState {
   const Camera* camera = nullptr;         // intrinsics used for the poses
   const CameraObservations* observations = nullptr;
   const CameraBoardPoses* poses = nullptr;
+  // The rig's frame table (SynchronizeFrames of every camera's observations), the
+  // same for all cameras: PosePair::frame and MotionPair::from/to index it.
+  const FrameSynchronization* frames = nullptr;
   // Covariance of calibrated intrinsics; empty when they were given (exact).
   // Model C's motion covariances then include the intrinsics error that all
   // frames of a camera share; Models A and B refine the intrinsics at pixel level.

@@ -105,9 +105,14 @@ FrameSynchronization SynchronizeFrames(const std::vector<CameraObservations>& ca
   return sync;
 }
 
+int FrameSynchronization::Index(const std::string& frame_id) const {
+  const auto it = std::lower_bound(frame_ids.begin(), frame_ids.end(), frame_id, NaturalLess);
+  return it != frame_ids.end() && *it == frame_id ? static_cast<int>(it - frame_ids.begin()) : -1;
+}
+
 std::vector<PosePair> MakePosePairs(const CameraBoardPoses& a, int board_a,
                                     const CameraBoardPoses& b, int board_b,
-                                    std::vector<std::string>* frame_ids) {
+                                    const FrameSynchronization* frames) {
   std::vector<const BoardPose*> used_a;
   for (const BoardPose& pose : a.poses) {
     if (pose.board_id == board_a && pose.IsUsable()) used_a.push_back(&pose);
@@ -116,19 +121,18 @@ std::vector<PosePair> MakePosePairs(const CameraBoardPoses& a, int board_a,
     return NaturalLess(x->frame_id, y->frame_id);
   });
   std::vector<PosePair> pairs;
-  std::vector<std::string> ids;
+  const std::string* last = nullptr;  // one pair per frame
   for (const BoardPose* pose_a : used_a) {
     const BoardPose* pose_b = b.Find(pose_a->frame_id, board_b);
     if (pose_b == nullptr || !pose_b->IsUsable()) continue;
-    if (!ids.empty() && ids.back() == pose_a->frame_id) continue;
+    if (last != nullptr && *last == pose_a->frame_id) continue;
+    last = &pose_a->frame_id;
     PosePair pair;
     pair.a = pose_a->BoardFromCam();
     pair.b = pose_b->BoardFromCam();
-    pair.frame = static_cast<int>(ids.size());
-    ids.push_back(pose_a->frame_id);
+    pair.frame = frames != nullptr ? frames->Index(pose_a->frame_id) : -1;
     pairs.push_back(pair);
   }
-  if (frame_ids != nullptr) *frame_ids = ids;
   return pairs;
 }
 

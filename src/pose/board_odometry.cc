@@ -235,7 +235,8 @@ CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
 }
 
 ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
-                            int board_b, const BoardOdometryOptions& options,
+                            int board_b, const FrameSynchronization& frames,
+                            const BoardOdometryOptions& options,
                             const Eigen::MatrixXd& intrinsics_cov_a,
                             const Eigen::MatrixXd& intrinsics_cov_b) {
   ModelCInput input;
@@ -245,8 +246,9 @@ ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const Camera
   for (const BoardPose* pose_a : UsablePoses(a, board_a)) {
     const BoardPose* pose_b = b.Find(pose_a->frame_id, board_b);
     if (pose_b == nullptr || !pose_b->IsUsable()) continue;
-    if (!input.frame_ids.empty() && input.frame_ids.back() == pose_a->frame_id) continue;
-    input.frame_ids.push_back(pose_a->frame_id);
+    const int frame = frames.Index(pose_a->frame_id);
+    if (frame < 0 || (!input.frames.empty() && input.frames.back() == frame)) continue;
+    input.frames.push_back(frame);
     common_a.push_back(pose_a);
     common_b.push_back(pose_b);
     poses_a.push_back(pose_a->BoardFromCam());
@@ -254,7 +256,7 @@ ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const Camera
     rigid_a.push_back(poses_a.back().pose);
     rigid_b.push_back(poses_b.back().pose);
   }
-  input.num_common_frames = static_cast<int>(input.frame_ids.size());
+  input.num_common_frames = static_cast<int>(input.frames.size());
   const std::vector<int> kept = SelectFramesByRotation(rigid_a, rigid_b, options.max_frames);
   if (static_cast<int>(kept.size()) < input.num_common_frames) {
     auto subset = [&kept](auto& v) {
@@ -262,7 +264,7 @@ ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const Camera
       for (int i : kept) out.push_back(v[i]);
       v = std::move(out);
     };
-    subset(input.frame_ids);
+    subset(input.frames);
     subset(common_a);
     subset(common_b);
     subset(poses_a);
@@ -289,8 +291,8 @@ ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const Camera
     // The diagonal blocks of the (checked) joint covariances.
     m.a.cov = motions_a.joint_cov.block<6, 6>(6 * k, 6 * k);
     m.b.cov = motions_b.joint_cov.block<6, 6>(6 * k, 6 * k);
-    m.from = pairs[k].first;
-    m.to = pairs[k].second;
+    m.from = input.frames[pairs[k].first];
+    m.to = input.frames[pairs[k].second];
     input.motions.push_back(m);
   }
   input.joint.a = motions_a.joint_cov;

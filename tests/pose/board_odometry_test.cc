@@ -112,27 +112,28 @@ TEST(BoardOdometry, StereoRigMotionsSatisfyAxEqualsXb) {
   pose_options.min_residual_sigma_px = 0.1;
   const CameraBoardPoses a = EstimateBoardPoses(camera, obs_a, pose_options);
   const CameraBoardPoses b = EstimateBoardPoses(camera, obs_b, pose_options);
+  const FrameSynchronization frames = SynchronizeFrames({obs_a, obs_b});
   for (MotionPairSelection selection :
        {MotionPairSelection::kConsecutive, MotionPairSelection::kLargeRotation}) {
     BoardOdometryOptions options;
     options.selection = selection;
-    const ModelCInput input = MakeMotionPairs(a, 0, b, 0, options);
-    EXPECT_EQ(input.frame_ids.size(), 9u);
+    const ModelCInput input = MakeMotionPairs(a, 0, b, 0, frames, options);
+    EXPECT_EQ(input.frames.size(), 9u);
     ASSERT_EQ(input.motions.size(), 8u);
     EXPECT_EQ(input.joint.a.rows(), 48);
     for (const MotionPair& m : input.motions) {
       const Rigid3 lhs = m.a.pose * T_a_b, rhs = T_a_b * m.b.pose;
       EXPECT_LT(RotationDistance(lhs, rhs), 1e-9);
       EXPECT_LT(TranslationDistance(lhs, rhs), 1e-9);
-      EXPECT_NE(input.frame_ids[m.from], "103");
+      EXPECT_NE(frames.frame_ids[m.from], "103");
     }
   }
   // Model A/B pose pairs: T_board_a^-1 T_board_b = T_a_b.
-  std::vector<std::string> ids;
-  const std::vector<PosePair> pairs = MakePosePairs(a, 0, b, 0, &ids);
+  const std::vector<PosePair> pairs = MakePosePairs(a, 0, b, 0, &frames);
   ASSERT_EQ(pairs.size(), 9u);
   for (const PosePair& p : pairs) {
     EXPECT_LT(RotationDistance(p.a.pose.Inverse() * p.b.pose, T_a_b), 1e-9);
+    EXPECT_NE(frames.frame_ids.at(p.frame), "103");
   }
   // Odometry of a single camera covers all its frames.
   EXPECT_EQ(ComputeBoardOdometry(a, 0).motions.size(), 9u);

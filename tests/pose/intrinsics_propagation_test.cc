@@ -153,6 +153,7 @@ TEST(IntrinsicsPropagation, JointCovarianceStructure) {
 struct StereoTrial {
   IntrinsicsCalibrationResult calib[2];
   std::map<std::string, Rigid3> T_cam_board_true[2];
+  FrameSynchronization frames;
 };
 
 StereoTrial RunStereoTrial(const Camera cameras[2], const Rigid3& T_a_b, const Board& board,
@@ -181,6 +182,7 @@ StereoTrial RunStereoTrial(const Camera cameras[2], const Rigid3& T_a_b, const B
       trial.T_cam_board_true[c][frame.frame_id] = T[c];
     }
   }
+  trial.frames = SynchronizeFrames({obs[0], obs[1]});
   IntrinsicsCalibrationOptions options;
   options.max_rejection_rounds = 0;
   for (int c = 0; c < 2; ++c) trial.calib[c] = CalibrateIntrinsics(cameras[c].model_id, obs[c], options);
@@ -188,14 +190,15 @@ StereoTrial RunStereoTrial(const Camera cameras[2], const Rigid3& T_a_b, const B
 }
 
 // e^T cov^-1 e of the stacked motion errors (left perturbation) of one camera.
-double StackedMotionNees(const ModelCInput& input, bool camera_b, const Eigen::MatrixXd& joint,
+double StackedMotionNees(const ModelCInput& input, const FrameSynchronization& frames,
+                         bool camera_b, const Eigen::MatrixXd& joint,
                          const std::map<std::string, Rigid3>& truth) {
   const int k_count = static_cast<int>(input.motions.size());
   Eigen::VectorXd e(6 * k_count);
   for (int k = 0; k < k_count; ++k) {
     const MotionPair& m = input.motions[k];
-    const Rigid3 P_from = truth.at(input.frame_ids[m.from]).Inverse();
-    const Rigid3 P_to = truth.at(input.frame_ids[m.to]).Inverse();
+    const Rigid3 P_from = truth.at(frames.frame_ids[m.from]).Inverse();
+    const Rigid3 P_to = truth.at(frames.frame_ids[m.to]).Inverse();
     const Rigid3& estimate = camera_b ? m.b.pose : m.a.pose;
     e.segment<6>(6 * k) = LogSE3(estimate * (P_from.Inverse() * P_to).Inverse());
   }
@@ -230,19 +233,22 @@ TEST(IntrinsicsPropagation, MonteCarloNeesOfPosesAndMotions) {
         ++num_poses;
       }
     }
-    const ModelCInput plain = MakeMotionPairs(poses[0], 0, poses[1], 0);
-    const ModelCInput inflated = MakeMotionPairs(poses[0], 0, poses[1], 0, BoardOdometryOptions(),
+    const ModelCInput plain = MakeMotionPairs(poses[0], 0, poses[1], 0, trial.frames);
+    const ModelCInput inflated = MakeMotionPairs(poses[0], 0, poses[1], 0, trial.frames,
+                                                 BoardOdometryOptions(),
                                                  trial.calib[0].covariance,
                                                  trial.calib[1].covariance);
     ASSERT_EQ(inflated.motions.size(), static_cast<size_t>(kFrames - 1));
-    ASSERT_EQ(inflated.frame_ids, plain.frame_ids);
+    ASSERT_EQ(inflated.frames, plain.frames);
     for (int c = 0; c < 2; ++c) {
       const Eigen::MatrixXd& joint = c == 0 ? inflated.joint.a : inflated.joint.b;
       ASSERT_EQ(joint.rows(), 6 * (kFrames - 1));
       EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(joint).info(), Eigen::Success);
-      motion_nees[0] += StackedMotionNees(plain, c == 1, c == 0 ? plain.joint.a : plain.joint.b,
+      motion_nees[0] += StackedMotionNees(plain, trial.frames, c == 1,
+                                          c == 0 ? plain.joint.a : plain.joint.b,
                                           trial.T_cam_board_true[c]);
-      motion_nees[1] += StackedMotionNees(inflated, c == 1, joint, trial.T_cam_board_true[c]);
+      motion_nees[1] +=
+          StackedMotionNees(inflated, trial.frames, c == 1, joint, trial.T_cam_board_true[c]);
       for (size_t k = 0; k < inflated.motions.size(); ++k) {
         const PoseWithCovariance& m = c == 0 ? inflated.motions[k].a : inflated.motions[k].b;
         EXPECT_LT((m.cov - joint.block<6, 6>(6 * k, 6 * k)).norm(), 1e-15 * joint.norm());
@@ -252,9 +258,10 @@ TEST(IntrinsicsPropagation, MonteCarloNeesOfPosesAndMotions) {
       for (size_t k = 0; k < single.motions.size(); ++k) {
         const Matrix6d cov = c == 0 ? single.motions[k].a.cov : single.motions[k].b.cov;
         ModelCInput one;
-        one.frame_ids = single.frame_ids;
+        one.frames = single.frames;
         one.motions = {single.motions[k]};
-        marginal_nees[1] += StackedMotionNees(one, c == 1, cov, trial.T_cam_board_true[c]);
+        marginal_nees[1] +=
+            StackedMotionNees(one, trial.frames, c == 1, cov, trial.T_cam_board_true[c]);
       }
       num_motions += kFrames - 1;
     }

@@ -77,6 +77,7 @@ TEST_P(TestImagesTest, IntrinsicsAndPoseCovariances) {
   int set_poses = 0;
   std::vector<CameraBoardPoses> calibrated_poses(dataset.NumCameras());
   std::vector<Eigen::MatrixXd> intrinsics_cov(dataset.NumCameras());
+  std::vector<CameraObservations> observations(dataset.NumCameras());
   for (int c = 0; c < dataset.NumCameras(); ++c) {
     const Camera true_camera = ToCamera(truth.cameras[c].intrinsics);
     CameraObservations obs;
@@ -91,6 +92,7 @@ TEST_P(TestImagesTest, IntrinsicsAndPoseCovariances) {
       if (!f.result.boards.empty()) obs.frames.push_back(f);
     }
     ASSERT_GE(obs.frames.size(), 25u) << obs.camera_name;
+    observations[c] = obs;
 
     const IntrinsicsCalibrationResult calib = CalibrateIntrinsics(true_camera.model_id, obs);
     ASSERT_TRUE(calib.success) << calib.message;
@@ -149,15 +151,18 @@ TEST_P(TestImagesTest, IntrinsicsAndPoseCovariances) {
   // intrinsics) and the intrinsics-propagated joint covariance.
   ASSERT_FALSE(calibrated_poses[0].poses.empty());
   const int board = calibrated_poses[0].poses.front().board_id;
+  const FrameSynchronization frames = SynchronizeFrames(observations);
   for (MotionPairSelection selection :
        {MotionPairSelection::kConsecutive, MotionPairSelection::kLargeRotation}) {
     BoardOdometryOptions options;
     options.selection = selection;
     for (const bool with_k : {false, true}) {
       const ModelCInput input =
-          with_k ? MakeMotionPairs(calibrated_poses[0], board, calibrated_poses[1], board, options,
+          with_k ? MakeMotionPairs(calibrated_poses[0], board, calibrated_poses[1], board, frames,
+                                   options,
                                    intrinsics_cov[0], intrinsics_cov[1])
-                 : MakeMotionPairs(calibrated_poses[0], board, calibrated_poses[1], board, options);
+                 : MakeMotionPairs(calibrated_poses[0], board, calibrated_poses[1], board, frames,
+                                   options);
       ASSERT_GE(input.motions.size(), 20u);
       std::printf("%s: Model C motions (%s, %zu), calibrated intrinsics, %s:", GetParam().c_str(),
                   MotionPairSelectionName(selection), input.motions.size(),
@@ -167,8 +172,8 @@ TEST_P(TestImagesTest, IntrinsicsAndPoseCovariances) {
         Eigen::VectorXd e(6 * input.motions.size());
         for (size_t k = 0; k < input.motions.size(); ++k) {
           const MotionPair& m = input.motions[k];
-          const Rigid3 P_from = true_poses.at({input.frame_ids[m.from], c, board}).Inverse();
-          const Rigid3 P_to = true_poses.at({input.frame_ids[m.to], c, board}).Inverse();
+          const Rigid3 P_from = true_poses.at({frames.frame_ids[m.from], c, board}).Inverse();
+          const Rigid3 P_to = true_poses.at({frames.frame_ids[m.to], c, board}).Inverse();
           const Rigid3& estimate = c == 0 ? m.a.pose : m.b.pose;
           e.segment<6>(6 * k) = LogSE3(estimate * (P_from.Inverse() * P_to).Inverse());
         }

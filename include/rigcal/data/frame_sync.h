@@ -1,8 +1,9 @@
 // Frame synchronisation across cameras by frame id (the image stem,
 // README, "Conventions"), and pairing of two cameras' board poses by frame for the
 // estimators (data/measurements.h). SynchronizeFrames' frame_ids is rigcal's frame table:
-// the pose level pairs frames in its order and the rig bundle adjustment indexes its
-// frames by it.
+// the pose level's PosePair::frame and MotionPair::from/to index it (MakePosePairs,
+// MakeMotionPairs), and the rig bundle adjustment indexes its frames by it. A frame is a
+// string only at the edges: in the observations read and the reports written.
 #pragma once
 
 #include <string>
@@ -30,6 +31,9 @@ struct FrameSynchronization {
   // frame_index[f][c]: index into cameras[c].frames, or -1 when kMissing.
   std::vector<std::vector<int>> frame_index;
 
+  // Index of `frame_id` in frame_ids (binary search in NaturalLess order), or -1.
+  int Index(const std::string& frame_id) const;
+
   // Frames every camera has an image of / has observed a board in.
   std::vector<std::string> CompleteFrameIds() const;
   std::vector<std::string> ObservedByAllFrameIds() const;
@@ -49,10 +53,10 @@ FrameSynchronization SynchronizeFrames(const std::vector<CameraObservations>& ca
 // order: PosePair{a = T_board_a_cam_a, b = T_board_b_cam_b} with the
 // transported covariances (BoardPose::BoardFromCam), for Model A (board_a ==
 // board_b) or Model B (each camera its own board). PosePair::frame is the
-// index into *frame_ids (filled when not null). Poses that are not
-// IsUsable() are left out.
+// frame's index in frames->frame_ids (-1 when `frames` is null, or when the
+// table lacks the frame). Poses that are not IsUsable() are left out.
 std::vector<PosePair> MakePosePairs(const CameraBoardPoses& a, int board_a,
                                     const CameraBoardPoses& b, int board_b,
-                                    std::vector<std::string>* frame_ids = nullptr);
+                                    const FrameSynchronization* frames = nullptr);
 
 }  // namespace rigcal

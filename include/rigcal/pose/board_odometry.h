@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "rigcal/data/frame_sync.h"
 #include "rigcal/data/measurements.h"
 #include "rigcal/pose/board_pose.h"
 
@@ -111,7 +112,9 @@ CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
 // Model C input for a camera pair: the frames where camera a has a usable
 // pose of board_a AND camera b one of board_b (the boards may differ), pairs
 // chosen once for both cameras, motions and joint covariances filled.
-// MotionPair::from / to are indices into `frame_ids`.
+// MotionPair::from / to and `frames` index frames.frame_ids, the rig's frame
+// table (SynchronizeFrames of the observations the poses came from); frames
+// the table lacks are left out.
 //
 // `intrinsics_cov_a` / `intrinsics_cov_b`: the covariance of camera a's / b's
 // params (N x N, storage order; IntrinsicsCalibrationResult::covariance of the
@@ -125,11 +128,11 @@ CameraMotions ComputeBoardOdometry(const CameraBoardPoses& poses, int board_id,
 struct ModelCInput {
   std::vector<MotionPair> motions;
   MotionJointCovariance joint;
-  std::vector<std::string> frame_ids;  // the frames kept (see BoardOdometryOptions::max_frames)
-  int num_common_frames = 0;           // frames with both cameras' poses, before the budget
+  std::vector<int> frames;    // the frames kept (see BoardOdometryOptions::max_frames)
+  int num_common_frames = 0;  // frames with both cameras' poses, before the budget
 };
 ModelCInput MakeMotionPairs(const CameraBoardPoses& a, int board_a, const CameraBoardPoses& b,
-                            int board_b,
+                            int board_b, const FrameSynchronization& frames,
                             const BoardOdometryOptions& options = BoardOdometryOptions(),
                             const Eigen::MatrixXd& intrinsics_cov_a = Eigen::MatrixXd(),
                             const Eigen::MatrixXd& intrinsics_cov_b = Eigen::MatrixXd());
