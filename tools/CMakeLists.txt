@@ -1,7 +1,6 @@
 # rigcal executable: subcommand dispatcher only.
 add_executable(rigcal rigcal.cc)
 target_link_libraries(rigcal PRIVATE rigcal_cli)
-target_compile_definitions(rigcal PRIVATE RIGCAL_VERSION="${PROJECT_VERSION}")
 rigcal_set_warnings(rigcal)
 # Put the binary at build/rigcal, where README's commands expect it.
 set_target_properties(rigcal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -13,13 +13,15 @@
 #include "rigcal/cli/detect_command.h"
 #include "rigcal/cli/render_command.h"
 #include "rigcal/cli/simulate_command.h"
+#include "rigcal/util/closest_name.h"
+#include "rigcal/util/version.h"
 
 namespace {
 
 struct Command {
   const char* name;
   const char* summary;
-  rigcal::cli::CommandFn fn;  // empty: planned, not available in this build
+  rigcal::cli::CommandFn fn;
 };
 
 const std::vector<Command>& Commands() {
@@ -35,7 +37,6 @@ const std::vector<Command>& Commands() {
        rigcal::cli::RunRender},
       {"simulate", "Monte Carlo of the paper's three models (its Fig. 4)",
        rigcal::cli::RunSimulate},
-      {"bench", "speed and accuracy benchmarks against peer tools", {}},
   };
   return commands;
 }
@@ -45,8 +46,7 @@ void PrintUsage(std::ostream& out) {
          "Usage: rigcal <command> [options]     (rigcal <command> --help for details)\n\n"
          "Commands:\n";
   for (const auto& c : Commands()) {
-    out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary
-        << (c.fn ? "" : "  [planned]") << "\n";
+    out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
   }
   out << "\nExit status: 0 ok, 2 bad usage or unusable input, 3 extrinsics not determinable "
          "from the data, 1 internal error.\n";
@@ -69,17 +69,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (name == "--version") {
-    std::cout << "rigcal " << RIGCAL_VERSION << "\n";
+    std::cout << "rigcal " << rigcal::Version() << "\n";
     return 0;
   }
   for (const auto& c : Commands()) {
     if (name != c.name) continue;
-    if (!c.fn) {
-      std::cerr << "rigcal: '" << name << "' is planned but not available in this build\n";
-      return 2;
-    }
     return rigcal::cli::RunGuarded(name, c.fn, argc - 1, argv + 1);
   }
-  std::cerr << "rigcal: unknown command '" << name << "'; run 'rigcal --help' for the list\n";
+  std::vector<std::string> names;
+  for (const auto& c : Commands()) names.push_back(c.name);
+  std::cerr << "rigcal: unknown command '" << name << "'" << rigcal::DidYouMean(name, names)
+            << " (run 'rigcal --help' for the list)\n";
   return 2;
 }

@@ -8,6 +8,7 @@
 #include "rig_graph.h"
 #include "trust_gates.h"
 #include "rigcal/data/frame_sync.h"
+#include "rigcal/util/version.h"
 #include "rigcal/util/error.h"
 #include "rigcal/util/option_names.h"
 #include "rigcal/util/parallel.h"
@@ -372,6 +373,7 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   const int threads = ResolveThreads(options.num_threads);
   report.options = options;
   report.options.num_threads = threads;
+  report.provenance.version = Version();
   CalibrateOptions per_camera = options;
   per_camera.pose_options.num_threads = std::max(1, threads / std::min(n, threads));
   Progress camera_progress("calibrate", n, "cameras (intrinsics, board poses)",

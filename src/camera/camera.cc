@@ -10,16 +10,6 @@ namespace {
 
 constexpr const char* kAcceptedCliNames = "pinhole-radtan, pinhole-equi, pinhole-equidistant";
 
-// Names of the parameters of `model_id` in storage order.
-std::vector<std::string> ParamNames(CameraModelId model_id) {
-  std::vector<std::string> names;
-  std::stringstream info(CameraModelParamsInfo(model_id));
-  std::string name;
-  while (std::getline(info, name, ',')) {
-    names.push_back(name.substr(name.find_first_not_of(' ')));
-  }
-  return names;
-}
 
 std::string ToString(double value) {
   std::ostringstream out;
@@ -61,6 +51,16 @@ bool ProjectWithJacobians(const std::vector<double>& params, const Eigen::Vector
 
 int CameraModelNumParams(CameraModelId model_id) {
   return VisitCameraModel(model_id, [](auto model) { return decltype(model)::kNumParams; });
+}
+
+std::vector<std::string> CameraModelParamNames(CameraModelId model_id) {
+  std::vector<std::string> names;
+  std::stringstream info(CameraModelParamsInfo(model_id));
+  std::string name;
+  while (std::getline(info, name, ',')) {
+    names.push_back(name.substr(name.find_first_not_of(' ')));
+  }
+  return names;
 }
 
 std::string CameraModelParamsInfo(CameraModelId model_id) {
@@ -119,7 +119,7 @@ void Camera::Check(const std::string& file) const {
                          " parameters [" + CameraModelParamsInfo(model_id) + "], got " +
                          std::to_string(params.size()));
   }
-  const std::vector<std::string> names = ParamNames(model_id);
+  const std::vector<std::string> names = CameraModelParamNames(model_id);
   for (int i = 0; i < num_params; ++i) {
     if (!std::isfinite(params[i])) {
       throw InputError(file, names[i], "must be a finite number, got " + ToString(params[i]));

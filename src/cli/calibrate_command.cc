@@ -24,6 +24,7 @@
 
 #include "rigcal/calibration/calibrate.h"
 #include "rigcal/cli/command.h"
+#include "rigcal/cli/config_file.h"
 #include "rigcal/detection/board_detector.h"
 #include "rigcal/detection/dataset_detection.h"
 #include "rigcal/io/observation_io.h"
@@ -312,17 +313,27 @@ void ThrowIfACameraHasNoReadableImage(const Dataset& dataset, const DatasetDetec
 
 // Everything after the checks of RunCalibrate: detection (or the given
 // observations), calibration, and the output files.
-int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& observations_dir,
-                            int threads, const CalibrateOptions& options,
-                            const std::string& out_dir, CalibrationInput* input) {
+// What a calibrate run reads and writes besides CalibrateOptions.
+struct RunSetup {
+  std::optional<Dataset> dataset;  // empty with --observations
+  std::string observations_dir;
+  std::string out_dir;
+  DatasetDetectionOptions detection;
+  RunProvenance provenance;  // options without "threads" (Calibrate resolves it)
+};
+
+int DetectCalibrateAndWrite(RunSetup setup, const CalibrateOptions& options,
+                            CalibrationInput* input) {
+  const std::optional<Dataset>& dataset = setup.dataset;
+  const std::string& observations_dir = setup.observations_dir;
+  const std::string& out_dir = setup.out_dir;
+  const int threads = setup.detection.num_threads;
   const Clock::time_point t_detect = Clock::now();
   if (!observations_dir.empty()) {
     input->cameras = ReadObservationsFolder(observations_dir);
     CheckObservations(observations_dir, options, input);
   } else {
-    DatasetDetectionOptions detect_options;
-    detect_options.num_threads = threads;
-    detect_options.detector.max_image_pixels = options.visual_odometry_options.max_image_pixels;
+    const DatasetDetectionOptions& detect_options = setup.detection;
     // A few images first: a target that is not the printed board fails in seconds.
     ThrowIfWrongTarget(ProbeTarget(*dataset, input->targets, detect_options.detector, 8, threads),
                        input->targets, input->target_file);
@@ -361,6 +372,10 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
 
   CalibrationReport report = Calibrate(*input, options);
   report.times.detection_s = detection_s;
+  report.provenance.command_line = std::move(setup.provenance.command_line);
+  report.provenance.options = std::move(setup.provenance.options);
+  report.provenance.options.push_back(
+      {"threads", {std::to_string(report.options.num_threads)}, false, true});
 
   const Clock::time_point t_report = Clock::now();
   const fs::path out(out_dir);
@@ -394,6 +409,11 @@ int DetectCalibrateAndWrite(std::optional<Dataset> dataset, const std::string& o
   report.times.report_s = std::chrono::duration<double>(Clock::now() - t_report).count();
   files.emplace_back("report.html", HtmlReportString(report));
   files.emplace_back("results.json", ResultsJsonString(report));
+  files.emplace_back("config.yaml",
+                     ConfigYaml(report.provenance.options,
+                                "The options of this run (rigcal " + report.provenance.version +
+                                    "). Repeat it with\n  rigcal calibrate --config "
+                                    "config.yaml --out NEW_FOLDER"));
   for (const auto& f : files) names.insert(f.first);
   // An earlier run's calibration files that this run does not write (all of them on exit
   // 3: no stale calibration survives beside the diagnosis).
@@ -434,7 +454,7 @@ int RunCalibrate(int argc, char** argv) {
       "Calibrate a camera rig: detect boards (or read observations), calibrate or load the\n"
       "intrinsics, and estimate every camera pair with the paper's Models A (AX=B), B (AX=YB)\n"
       "and C (AX=XB); compare them, recommend one, write camchain.yaml, results.json,\n"
-      "report.html and OpenCV stereo files to OUTDIR.",
+      "report.html, config.yaml and OpenCV stereo files to OUTDIR.",
       "rigcal calibrate");
   std::string dataset_dir, target_path, intrinsics_path, observations_dir, out_dir;
   std::string model = "auto", motion_pairs = "consecutive", odometry = "auto";
@@ -442,7 +462,9 @@ int RunCalibrate(int argc, char** argv) {
   long long max_pixels = kDefaultMaxImagePixels;
   int model_c_max_frames = BoardOdometryOptions().max_frames;
   std::vector<std::string> models;
-  int threads = 0;
+  int threads = 0, tag_border = 0;
+  ConfigKeys config_keys;
+  AddConfigOption(app, &config_keys);
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
   app.add_option("--target", target_path, "target.yaml (default: DATASET/target.yaml)");
   app.add_option("--intrinsics", intrinsics_path,
@@ -465,6 +487,7 @@ int RunCalibrate(int argc, char** argv) {
                  "a board id that two cameras see in the same frames: auto (default: one board, "
                  "unless the data fit two prints with the same tag ids better), shared (always "
                  "one board), per-camera (each camera faces its own print)");
+  AddTagBorderOption(app, &tag_border);
   app.add_option("--max-image-pixels", max_pixels,
                  "images with more pixels (width x height, read from the file header) are "
                  "skipped without decoding (default 50000000)");
@@ -473,60 +496,96 @@ int RunCalibrate(int argc, char** argv) {
                  "the results do not depend on it");
   app.add_option("--out", out_dir, "output folder (created if missing)")->required();
   ParseArgs(app, argc, argv);
-  if (threads < 0) throw InputError("", "--threads", "is " + std::to_string(threads) + "; must be >= 0");
-  if (dataset_dir.empty() && observations_dir.empty()) {
-    throw InputError("", "DATASET", "is missing; give a dataset folder or --observations DIR");
-  }
-
-  // Everything that can be checked before the work starts.
-  CalibrateOptions options = MakeOptions(model, models, motion_pairs, intrinsics_path);
-  const std::optional<OdometrySource> source = ParseOdometrySource(odometry);
-  if (!source) {
-    throw InputError("", "--odometry", "is '" + odometry + "'; expected auto, board or visual");
-  }
-  options.odometry = *source;
-  if (max_pixels <= 0) {
-    throw InputError("", "--max-image-pixels", "is " + std::to_string(max_pixels) + "; must be > 0");
-  }
-  options.visual_odometry_options.max_image_pixels = max_pixels;
-  options.odometry_options.max_frames = model_c_max_frames;
-  options.num_threads = threads;
-  options.show_progress = true;
-  const std::optional<BoardCopies> copies = ParseBoardCopies(board_copies);
-  if (!copies) {
-    throw InputError("", "--board-copies",
-                     "is '" + board_copies + "'; expected auto, shared or per-camera");
-  }
-  options.board_copies = *copies;
-  options.Check();
-  CalibrationInput input;
-  input.dataset = dataset_dir.empty() ? observations_dir : dataset_dir;
-  std::optional<Dataset> dataset;
-  if (!dataset_dir.empty() && observations_dir.empty()) dataset = DiscoverDataset(dataset_dir);
-  if (target_path.empty() && dataset) target_path = dataset->target_yaml_path;
-  if (target_path.empty() && !dataset_dir.empty() && fs::exists(fs::path(dataset_dir) / "target.yaml")) {
-    target_path = (fs::path(dataset_dir) / "target.yaml").string();
-  }
-  if (target_path.empty()) {
-    throw InputError(input.dataset, "target.yaml",
-                     "no target.yaml in the dataset folder; pass --target FILE");
-  }
-  input.targets = ReadTargetYaml(target_path);
-  input.target_file = target_path;
-  if (dataset) ThrowIfOutputInsideDataset(*dataset, out_dir);
-  const std::vector<fs::path> created = PrepareOutputFolder(out_dir);
-  // Folders this run created go again if it is interrupted (rmdir: only while empty).
-  std::vector<std::unique_ptr<ScopedCleanup>> created_cleanup;
-  for (auto it = created.rbegin(); it != created.rend(); ++it) {
-    created_cleanup.push_back(std::make_unique<ScopedCleanup>(it->string(), true));
-  }
   try {
-    const OutputFolderLock lock(out_dir);
-    return DetectCalibrateAndWrite(std::move(dataset), observations_dir, threads, options,
-                                   out_dir, &input);
-  } catch (...) {
-    RemoveCreatedFolders(created);
-    throw;
+    if (threads < 0) {
+      throw InputError("", "--threads", "is " + std::to_string(threads) + "; must be >= 0");
+    }
+    CheckTagBorder(tag_border);
+    if (dataset_dir.empty() && observations_dir.empty()) {
+      throw InputError("", "DATASET", "is missing; give a dataset folder or --observations DIR");
+    }
+
+    // Everything that can be checked before the work starts.
+    CalibrateOptions options = MakeOptions(model, models, motion_pairs, intrinsics_path);
+    const std::optional<OdometrySource> source = ParseOdometrySource(odometry);
+    if (!source) {
+      throw InputError("", "--odometry", "is '" + odometry + "'; expected auto, board or visual");
+    }
+    options.odometry = *source;
+    if (max_pixels <= 0) {
+      throw InputError("", "--max-image-pixels",
+                       "is " + std::to_string(max_pixels) + "; must be > 0");
+    }
+    options.visual_odometry_options.max_image_pixels = max_pixels;
+    options.odometry_options.max_frames = model_c_max_frames;
+    options.num_threads = threads;
+    options.show_progress = true;
+    const std::optional<BoardCopies> copies = ParseBoardCopies(board_copies);
+    if (!copies) {
+      throw InputError("", "--board-copies",
+                       "is '" + board_copies + "'; expected auto, shared or per-camera");
+    }
+    options.board_copies = *copies;
+    options.Check();
+    CalibrationInput input;
+    input.dataset = dataset_dir.empty() ? observations_dir : dataset_dir;
+    RunSetup setup;
+    setup.observations_dir = observations_dir;
+    setup.out_dir = out_dir;
+    if (!dataset_dir.empty() && observations_dir.empty()) setup.dataset = DiscoverDataset(dataset_dir);
+    if (target_path.empty() && setup.dataset) target_path = setup.dataset->target_yaml_path;
+    if (target_path.empty() && !dataset_dir.empty() &&
+        fs::exists(fs::path(dataset_dir) / "target.yaml")) {
+      target_path = (fs::path(dataset_dir) / "target.yaml").string();
+    }
+    if (target_path.empty()) {
+      throw InputError(input.dataset, "target.yaml",
+                       "no target.yaml in the dataset folder; pass --target FILE");
+    }
+    input.targets = ReadTargetYaml(target_path);
+    input.target_file = target_path;
+    setup.detection.num_threads = threads;
+    setup.detection.detector.max_image_pixels = max_pixels;
+    setup.detection.detector.aprilgrid.border_bits = tag_border;
+    setup.detection.detector.Check();
+    // The run's options, resolved, as --config reads them (results.json, config.yaml).
+    setup.provenance.command_line.assign(argv, argv + argc);
+    setup.provenance.command_line.front() = "rigcal calibrate";
+    auto add = [&setup](const std::string& key, std::vector<std::string> values, bool list = false,
+                        bool number = false) {
+      setup.provenance.options.push_back({key, std::move(values), list, number});
+    };
+    if (!dataset_dir.empty()) add("dataset", {dataset_dir});
+    if (!observations_dir.empty()) add("observations", {observations_dir});
+    add("target", {target_path});
+    if (!intrinsics_path.empty()) add("intrinsics", {intrinsics_path});
+    std::vector<std::string> model_names;
+    for (CameraModelId id : options.camera_models) model_names.push_back(CameraModelName(id));
+    add("models", model_names, true);
+    add("model", {model});
+    add("motion-pairs", {motion_pairs});
+    add("model-c-max-frames", {std::to_string(model_c_max_frames)}, false, true);
+    add("odometry", {odometry});
+    add("board-copies", {board_copies});
+    add("tag-border", {std::to_string(tag_border)}, false, true);
+    add("max-image-pixels", {std::to_string(max_pixels)}, false, true);
+
+    if (setup.dataset) ThrowIfOutputInsideDataset(*setup.dataset, out_dir);
+    const std::vector<fs::path> created = PrepareOutputFolder(out_dir);
+    // Folders this run created go again if it is interrupted (rmdir: only while empty).
+    std::vector<std::unique_ptr<ScopedCleanup>> created_cleanup;
+    for (auto it = created.rbegin(); it != created.rend(); ++it) {
+      created_cleanup.push_back(std::make_unique<ScopedCleanup>(it->string(), true));
+    }
+    try {
+      const OutputFolderLock lock(out_dir);
+      return DetectCalibrateAndWrite(std::move(setup), options, &input);
+    } catch (...) {
+      RemoveCreatedFolders(created);
+      throw;
+    }
+  } catch (const InputError& e) {
+    RethrowNamingConfigFile(e, config_keys, argc, argv);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rigcal/util/closest_name.h"
 #include "rigcal/util/error.h"
 #include "rigcal/util/option_names.h"
 
@@ -35,9 +36,40 @@ std::map<std::string, std::string> FlagNames() {
 
 }  // namespace
 
+std::vector<std::string> LongFlags(const CLI::App& app) {
+  std::vector<std::string> flags;
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& name : option->get_lnames()) flags.push_back("--" + name);
+  }
+  return flags;
+}
+
+void AddTagBorderOption(CLI::App& app, int* bits) {
+  app.add_option("--tag-border", *bits,
+                 "AprilGrid tag border in bits: 0 = from target.yaml (tagBorderBits, default 2 = "
+                 "Kalibr), 1 = stock AprilTag, 2 = Kalibr");
+}
+
+void CheckTagBorder(int bits) {
+  if (bits < 0 || bits > 2) {
+    throw InputError("", "--tag-border", "is " + std::to_string(bits) + "; must be 0, 1 or 2");
+  }
+}
+
 void ParseArgs(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    // An unknown flag: name it, and the flag it is most likely a typo of.
+    for (const std::string& arg : app.remaining()) {
+      if (arg.rfind("--", 0) != 0) continue;
+      const std::string flag = arg.substr(0, arg.find('='));
+      throw InputError("", flag,
+                       "is not an option of '" + app.get_name() + "'" +
+                           DidYouMean(flag, LongFlags(app)) + " (run '" + app.get_name() +
+                           " --help' for the list)");
+    }
+    throw;
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     throw;

@@ -47,18 +47,14 @@ int RunDetect(int argc, char** argv) {
   app.add_option("--out", out_dir, "folder for cam0.csv, cam1.csv, ... (created if missing)")->required();
   app.add_flag("--draw", draw, "also write annotated images to OUT/draw/<camera>/");
   app.add_option("--threads", threads, "worker threads (0: all cores)");
-  app.add_option("--tag-border", tag_border,
-                 "AprilGrid tag border in bits: 0 = from target.yaml (tagBorderBits, default 2 = Kalibr), "
-                 "1 = stock AprilTag, 2 = Kalibr");
+  AddTagBorderOption(app, &tag_border);
   app.add_flag("--verbose", verbose, "print every per-image warning");
   app.add_option("--max-image-pixels", max_pixels,
                  "images with more pixels (width x height, read from the file header) are "
                  "skipped without decoding (default 50000000)");
   ParseArgs(app, argc, argv);
   if (threads < 0) throw InputError("", "--threads", "is " + std::to_string(threads) + "; must be >= 0");
-  if (tag_border < 0 || tag_border > 2) {
-    throw InputError("", "--tag-border", "is " + std::to_string(tag_border) + "; must be 0, 1 or 2");
-  }
+  CheckTagBorder(tag_border);
 
   const Dataset dataset = DiscoverDataset(dataset_dir);
   if (target_path.empty()) target_path = dataset.target_yaml_path;

@@ -169,8 +169,22 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
   }
   const bool has_aprilgrid = !aprilgrids.empty();
   const TargetSet aprilgrid_targets = has_aprilgrid ? TargetSet(aprilgrids) : TargetSet();
+  // The same AprilGrids with the other tag border (1 bit: stock AprilTag; 2: Kalibr), the
+  // commonest way a target.yaml misdescribes a printed grid.
+  const int border_bits = has_aprilgrid && options.aprilgrid.border_bits == 0
+                              ? aprilgrids.front().aprilgrid().tag_border_bits
+                              : options.aprilgrid.border_bits;
+  std::vector<Board> flipped;
+  for (const Board& b : aprilgrids) {
+    AprilGridParams params = b.aprilgrid();
+    params.tag_border_bits = 3 - border_bits;
+    flipped.push_back(MakeAprilGrid(params, b.id()));
+  }
+  DetectorOptions flipped_options = options;
+  flipped_options.aprilgrid.border_bits = 0;  // the flipped boards' own
+  const TargetSet flipped_targets = has_aprilgrid ? TargetSet(flipped) : TargetSet();
   struct Outcome {
-    bool readable = false, target = false, tags = false;
+    bool readable = false, target = false, tags = false, other_border = false;
   };
   std::vector<Outcome> outcomes(paths.size());
   ParallelFor(static_cast<int>(paths.size()), num_threads, [&](int i) {
@@ -194,7 +208,11 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
         o.target = true;
       }
     }
-    if (o.target || has_aprilgrid) return;
+    if (o.target) return;
+    if (has_aprilgrid) {
+      o.other_border = !BoardDetector(flipped_targets, flipped_options).Detect(gray).boards.empty();
+      return;
+    }
     for (int bits : {2, 1}) {
       BoardDetector tags(AnyTagsTarget(bits), options);
       const DetectionResult r = tags.Detect(gray);
@@ -211,8 +229,15 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
     ++probe.num_probed;
     probe.num_with_target += outcomes[i].target;
     probe.num_with_tags += outcomes[i].tags;
+    probe.num_with_other_border += outcomes[i].other_border;
   }
-  if (probe.TargetMissing() && probe.num_with_tags > 0) {
+  if (probe.TargetMissing() && probe.num_with_other_border > 0) {
+    probe.other_border_bits = 3 - border_bits;
+    probe.seen_instead = "the AprilGrid with " + std::to_string(probe.other_border_bits) +
+                         "-bit tag borders in " + std::to_string(probe.num_with_other_border) +
+                         " of " + std::to_string(probe.num_probed) + " images";
+  }
+  if (probe.TargetMissing() && probe.num_with_other_border == 0 && probe.num_with_tags > 0) {
     probe.seen_instead = "AprilTag tag36h11 markers (an AprilGrid?) in " +
                          std::to_string(probe.num_with_tags) + " of " +
                          std::to_string(probe.num_probed) + " images";
@@ -225,19 +250,33 @@ void ThrowIfWrongTarget(const TargetProbe& probe, const TargetSet& targets,
   if (!probe.TargetMissing() || probe.seen_instead.empty()) return;
   std::string described;
   for (const Board& b : targets.boards()) {
+    if (!b.IsCheckerboard()) {
+      described += (described.empty() ? "" : ", ") + std::string("an AprilGrid");
+      if (probe.other_border_bits > 0) {
+        described += " with " + std::to_string(3 - probe.other_border_bits) + "-bit tag borders";
+      }
+      continue;
+    }
     const std::string size = std::to_string(b.Cols()) + "x" + std::to_string(b.Rows());
     // "an 8x6", "an 11x8", "an 18x..." (eight, eleven, eighteen), else "a".
     const bool vowel = size[0] == '8' || size.rfind("11", 0) == 0 || size.rfind("18", 0) == 0;
-    described += (described.empty() ? "" : ", ") +
-                 (b.IsCheckerboard() ? (vowel ? "an " : "a ") + size + " checkerboard"
-                                     : std::string("an AprilGrid"));
+    described += std::string(described.empty() ? "" : ", ") + (vowel ? "an " : "a ") + size +
+                 " checkerboard";
   }
+  const std::string prefix = "describes " + described + ", but none of " +
+                             std::to_string(probe.num_probed) + " sample images (e.g. " +
+                             probe.example_path + ") shows it; they show " + probe.seen_instead;
+  if (probe.other_border_bits > 0) {
+    const std::string bits = std::to_string(probe.other_border_bits);
+    throw InputError(target_file, "tagBorderBits",
+                     prefix + "; set tagBorderBits: " + bits + " in the target file (or pass "
+                              "--tag-border " + bits + ")");
+  }
+  // Tags of either border width on a target without AprilGrids (a checkerboard target).
   throw InputError(target_file, "target_type",
-                   "describes " + described + ", but none of " +
-                       std::to_string(probe.num_probed) + " sample images (e.g. " +
-                       probe.example_path + ") shows it; they show " + probe.seen_instead +
-                       "; describe the printed board (rigcal board TARGET.yaml shows what the "
-                       "file describes)");
+                   prefix + "; describe the printed board (rigcal board TARGET.yaml shows what "
+                            "the file describes; for an AprilGrid of stock 1-bit-border tags "
+                            "set tagBorderBits: 1)");
 }
 
 }  // namespace rigcal

@@ -9,6 +9,7 @@ rigcal_add_library(estimation
     nuisance_problem.cc
     observability.cc
     run_estimator.cc
+    solver_termination.cc
     model_ax_b.cc
     model_ax_yb.cc
     model_ax_xb.cc

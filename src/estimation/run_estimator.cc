@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "rigcal/estimation/solver_termination.h"
 #include "rigcal/geometry/covariance_propagation.h"
 #include "rigcal/util/error.h"
 
@@ -40,8 +41,10 @@ std::string Summary(const EstimationResult& r, ModelKind kind, const char* name,
   std::string s = buf;
   if (!r.rejected.empty()) s += ", " + std::to_string(r.rejected.size()) + " rejected as outliers";
   if (r.status == EstimationStatus::kOk) {
-    std::snprintf(buf, sizeof(buf), "; |xi| = %.6f m +- %.6f m; chi2/dof = %.3f (dof %d); %s",
-                  r.xi_norm, r.sigma_xi_norm, r.chi2_per_dof, r.dof, r.termination.c_str());
+    std::snprintf(buf, sizeof(buf),
+                  "; |xi| = %.6f m +- %.6f m; chi2/dof = %.3f (dof %d); %s after %d iterations",
+                  r.xi_norm, r.sigma_xi_norm, r.chi2_per_dof, r.dof, r.termination.c_str(),
+                  r.iterations);
     s += buf;
   } else if (r.status == EstimationStatus::kUnobservable) {
     s += "; UNOBSERVABLE:";
@@ -82,8 +85,7 @@ bool SolveWithOutlierTest(const EstimatorSetup& setup, const EstimatorOptions& o
                                                  options.robust_loss != RobustLoss::kNone);
     const ceres::Solver::Summary summary = (*problem)->Solve();
     result->iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
-    result->termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) +
-                          " after " + std::to_string(result->iterations) + " iterations";
+    result->termination = SolverTermination(summary);
     if (!summary.IsSolutionUsable()) {
       result->message =
           std::string("Model ") + ModelName(setup.kind) + ": the solver failed: " + summary.message;

@@ -1,5 +1,6 @@
 #include "rigcal/io/camchain_yaml.h"
 
+#include <cctype>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -25,10 +26,9 @@ const std::vector<std::string>& RequiredCameraKeys() {
   return keys;
 }
 
-// Kalibr keys that rigcal reads past without using.
+// Kalibr keys that rigcal reads past without using (rostopic is kept: CamchainCamera).
 const std::vector<std::string>& IgnoredCameraKeys() {
-  static const std::vector<std::string> keys = {"rostopic", "cam_overlaps", "T_cam_imu",
-                                                "timeshift_cam_imu"};
+  static const std::vector<std::string> keys = {"cam_overlaps", "T_cam_imu", "timeshift_cam_imu"};
   return keys;
 }
 
@@ -105,11 +105,12 @@ CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
   std::map<std::string, YAML::Node> values;
   for (const MapEntry& entry : entries) {
     const bool known = Contains(RequiredCameraKeys(), entry.key) ||
-                       Contains(IgnoredCameraKeys(), entry.key) || entry.key == "T_cn_cnm1";
+                       Contains(IgnoredCameraKeys(), entry.key) || entry.key == "T_cn_cnm1" ||
+                       entry.key == "rostopic";
     if (!known) {
       throw InputError(source, name + "." + entry.key,
                        "is not a camchain key" + LineOf(entry.key_node) + "; accepted keys: " +
-                           JoinKeys(RequiredCameraKeys()) + ", T_cn_cnm1 (cam1, cam2, ...)" +
+                           JoinKeys(RequiredCameraKeys()) + ", T_cn_cnm1 (cam1, cam2, ...), rostopic" +
                            " and Kalibr's " + JoinKeys(IgnoredCameraKeys()) + " (ignored)");
     }
     if (entry.key == "T_cn_cnm1" && number == 0) {
@@ -153,7 +154,25 @@ CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
   if (values.count("T_cn_cnm1")) {
     camera.T_cn_cnm1 = ReadTransform(values["T_cn_cnm1"], source, field("T_cn_cnm1"));
   }
+  if (values.count("rostopic")) {
+    camera.rostopic = yaml::ReadString(values["rostopic"], source, field("rostopic"),
+                                       "a ROS topic name such as /cam0/image_raw");
+  }
   return camera;
+}
+
+// A topic as YAML: plain when it holds only ROS name characters, else double-quoted.
+std::string RosTopicText(const std::string& topic) {
+  const bool plain = !topic.empty() && std::all_of(topic.begin(), topic.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == '~';
+  });
+  if (plain) return topic;
+  std::string quoted = "\"";
+  for (char c : topic) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
 }
 
 std::string FormatList(const double* values, size_t size) {
@@ -279,6 +298,7 @@ std::string CamchainYamlToString(const Camchain& chain) {
         << "  distortion_model: " << in.distortion_model << "\n"
         << "  distortion_coeffs: " << FormatList(in.distortion_coeffs.data(), 4) << "\n"
         << "  resolution: [" << in.width << ", " << in.height << "]\n";
+    if (camera.rostopic) out << "  rostopic: " << RosTopicText(*camera.rostopic) << "\n";
     if (camera.cam_overlaps) {
       out << "  cam_overlaps: [";
       for (size_t i = 0; i < camera.cam_overlaps->size(); ++i) {

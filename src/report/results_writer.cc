@@ -1,5 +1,6 @@
 #include "rigcal/report/results_writer.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -35,6 +36,73 @@ Json VectorJson(const std::vector<double>& v) {
   return a;
 }
 
+// A command-line value as a JSON number: an integer when it reads as one in full, else a
+// double; a string when it is neither.
+Json NumberFromText(const std::string& text) {
+  try {
+    size_t used = 0;
+    const long long i = std::stoll(text, &used);
+    if (used == text.size()) return Json(i);
+    const double d = std::stod(text, &used);
+    if (used == text.size()) return Number(d);
+  } catch (const std::exception&) {
+  }
+  return Json(text);
+}
+
+// The numbers that decide a run's outcome besides its options: thresholds of the gates,
+// the outlier tests and the estimators, under CalibrateOptions' field names.
+Json ThresholdsJson(const CalibrateOptions& o) {
+  Json j;
+  j["consistency_alpha"] = o.consistency_alpha;
+  j["consistency_max_variance_factor"] = o.consistency_max_variance_factor;
+  j["chi2_inflation_threshold"] = o.chi2_inflation_threshold;
+  j["prediction_disagreement_factor"] = o.prediction_disagreement_factor;
+  j["pixel_level"] = o.pixel_level;
+  const IntrinsicsCalibrationOptions& in = o.intrinsics_options;
+  j["intrinsics"] = {{"huber_loss_px", in.huber_loss_px},
+                     {"outlier_rms_factor", in.outlier_rms_factor},
+                     {"outlier_min_rms_px", in.outlier_min_rms_px},
+                     {"max_rejection_rounds", in.max_rejection_rounds},
+                     {"min_corners_per_frame", in.min_corners_per_frame},
+                     {"min_frames", in.min_frames}};
+  const BoardPoseOptions& bp = o.pose_options;
+  j["board_pose"] = {{"min_corners", bp.min_corners},
+                     {"noise_model", PixelNoiseModelName(bp.noise_model)},
+                     {"min_residual_sigma_px", bp.min_residual_sigma_px},
+                     {"max_condition_number", bp.max_condition_number},
+                     {"max_rms_px", bp.max_rms_px}};
+  j["model_c"] = {{"motion_pairs", MotionPairSelectionName(o.odometry_options.selection)},
+                  {"min_rotation_rad", o.odometry_options.min_rotation_rad},
+                  {"max_frames", o.odometry_options.max_frames}};
+  const EstimatorOptions& e = o.estimator_options;
+  j["estimator"] = {{"maximum_likelihood", e.maximum_likelihood},
+                    {"max_iterations", e.max_iterations},
+                    {"reject_outliers", e.reject_outliers},
+                    {"outlier_probability", e.outlier_probability},
+                    {"max_outlier_fraction", e.max_outlier_fraction},
+                    {"unobservable_eigenvalue", e.unobservable_eigenvalue},
+                    {"weak_eigenvalue", e.weak_eigenvalue}};
+  return j;
+}
+
+Json ProvenanceJson(const CalibrationReport& report) {
+  const RunProvenance& p = report.provenance;
+  Json j;
+  j["rigcal_version"] = p.version;
+  j["command_line"] = p.command_line;
+  Json options = Json::object();
+  for (const RunProvenance::Option& o : p.options) {
+    Json values = Json::array();
+    for (const std::string& v : o.values) values.push_back(o.number ? NumberFromText(v) : Json(v));
+    options[o.key] = o.list || values.size() != 1 ? values : values[0];
+  }
+  j["options"] = options;
+  j["threads_used"] = report.options.num_threads;
+  j["thresholds"] = ThresholdsJson(report.options);
+  return j;
+}
+
 Json CameraJson(const CameraReport& c) {
   const CameraIntrinsics in = FromCamera(c.camera);
   Json j;
@@ -46,6 +114,7 @@ Json CameraJson(const CameraReport& c) {
   j["resolution"] = {in.width, in.height};
   j["intrinsics_given"] = c.intrinsics_given;
   j["params_sigma"] = VectorJson(c.params_sigma);
+  j["params_names"] = CameraModelParamNames(c.camera.model_id);  // of params_sigma, in order
   const IntrinsicsAssessment& q = c.intrinsics;
   j["intrinsics_status"] = IntrinsicsStatusName(q.status);
   if (q.status != IntrinsicsStatus::kGiven && q.status != IntrinsicsStatus::kFailed) {
@@ -258,6 +327,7 @@ Json RigJson(const CalibrationReport& report) {
 std::string ResultsJsonString(const CalibrationReport& report) {
   Json j;
   j["rigcal_results_version"] = 1;
+  j["provenance"] = ProvenanceJson(report);
   j["dataset"] = report.dataset;
   j["target"] = report.target_file;
   j["conventions"] =
@@ -292,6 +362,24 @@ std::string ResultsJsonString(const CalibrationReport& report) {
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
+namespace {
+
+// Camera i's rostopic: the one --intrinsics' camchain gave, else /<camera folder>/image_raw,
+// the folder name with characters a ROS name cannot hold replaced by '_'.
+std::string RosTopicOf(const CalibrationReport& report, int i) {
+  const std::optional<Camchain>& given = report.options.intrinsics;
+  if (given && i < static_cast<int>(given->cameras.size()) && given->cameras[i].rostopic) {
+    return *given->cameras[i].rostopic;
+  }
+  std::string name = report.cameras[i].name;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  }
+  return "/" + name + "/image_raw";
+}
+
+}  // namespace
+
 Camchain CamchainFromReport(const CalibrationReport& report) {
   Camchain chain;
   const RigReport& rig = report.rig;
@@ -304,6 +392,7 @@ Camchain CamchainFromReport(const CalibrationReport& report) {
       if (j != i && rig.covisibility(i, j) > 0) overlaps.push_back(j);
     }
     cc.cam_overlaps = overlaps;
+    cc.rostopic = RosTopicOf(report, i);
     chain.cameras.push_back(cc);
   }
   if (rig.cameras.size() != report.cameras.size()) {

@@ -18,6 +18,7 @@
 #include "rig_problem.h"
 #include "rigcal/geometry/se3_manifold.h"
 #include "rigcal/data/frame_sync.h"
+#include "rigcal/estimation/solver_termination.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_cost.h"
 
 namespace rigcal {
@@ -548,18 +549,6 @@ int RejectOutliers(const RigBundleAdjustmentOptions& options, int total_corners,
   return removed;
 }
 
-std::string Termination(const ceres::Solver::Summary& summary) {
-  switch (summary.termination_type) {
-    case ceres::CONVERGENCE:
-      return "converged";
-    case ceres::NO_CONVERGENCE:
-      return "no convergence (iteration limit)";
-    case ceres::USER_SUCCESS:
-      return "converged";
-    default:
-      return "failed: " + summary.message;
-  }
-}
 
 // Solves, re-estimates the pixel sigmas (kResiduals) and rejects outliers, round after round,
 // until no corner is rejected or the rounds run out. Returns the last solve's summary.
@@ -777,7 +766,7 @@ RigBundleAdjustmentResult RunRigBundleAdjustment(
     return result;
   }
   const ceres::Solver::Summary summary = SolveWithRejection(options, &data, &result);
-  result.termination = Termination(summary);
+  result.termination = SolverTermination(summary);
   result.reference_board_id = targets.board(data.reference_board).id();
   if (!summary.IsSolutionUsable()) {
     result.message = "the adjustment failed: " + summary.message;

@@ -17,6 +17,19 @@ target_compile_definitions(calibration_calibrate_command_test PRIVATE
 set_tests_properties(calibration/calibrate_command_test PROPERTIES
   FIXTURES_REQUIRED "rendered_stereo_aprilgrid;rendered_stereo_checkerboard;rendered_nonoverlap_aprilgrid")
 
+# results.json's provenance, OUTDIR/config.yaml and --config (issue 20).
+rigcal_add_test(calibration provenance_test
+  SRCS provenance_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration nlohmann_json::nlohmann_json)
+add_dependencies(calibration_provenance_test rigcal)
+
+# camchain.yaml against Kalibr's camchain reader (issue 20).
+rigcal_add_test(calibration kalibr_interop_test
+  SRCS kalibr_interop_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_io yaml-cpp)
+set_tests_properties(calibration/kalibr_interop_test PROPERTIES
+  FIXTURES_REQUIRED rendered_surround_aprilgrid)
+
 # Model C with monocular visual odometry for a camera that sees no board (issue 9).
 rigcal_add_test(calibration visual_odometry_calibrate_test
   SRCS visual_odometry_calibrate_test.cc

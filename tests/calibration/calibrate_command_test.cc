@@ -135,10 +135,11 @@ TEST(Calibrate, SameInputGivesByteIdenticalResults) {
         CalibrateBinary({TestImages("stereo_aprilgrid"), "--threads", "2", "--out", out}, out + "_log");
     ASSERT_EQ(r.status, 0) << r.err;
   }
-  for (const char* f : {"results.json", "camchain.yaml", "stereo_cam0_cam1.yaml"}) {
-    const std::string x = ReadFileToString(a + "/" + f), y = ReadFileToString(b + "/" + f);
+  for (const char* f : {"results.json", "camchain.yaml", "stereo_cam0_cam1.yaml", "config.yaml"}) {
+    std::string x = ReadFileToString(a + "/" + f), y = ReadFileToString(b + "/" + f);
     EXPECT_FALSE(x.empty()) << f;
-    // Same folder name length, so even the paths in results.json agree.
+    // All but the command line, which names OUTDIR.
+    if (std::string(f) == "results.json") x = testing::WithoutRunRecord(x), y = testing::WithoutRunRecord(y);
     EXPECT_TRUE(x == y) << f << " differs between runs";
   }
 }

@@ -121,8 +121,10 @@ TEST(CalibrateVisualOdometry, SecondRunIsByteIdentical) {
   ASSERT_EQ(a.outcome.status, 0) << a.outcome.err;
   ASSERT_EQ(b.outcome.status, 0) << b.outcome.err;
   for (const char* f : {"results.json", "camchain.yaml"}) {
-    const std::string x = ReadFileToString(a.out + "/" + f), y = ReadFileToString(b.out + "/" + f);
+    std::string x = ReadFileToString(a.out + "/" + f), y = ReadFileToString(b.out + "/" + f);
     EXPECT_FALSE(x.empty()) << f;
+    // All but the command line, which names OUTDIR.
+    if (std::string(f) == "results.json") x = testing::WithoutRunRecord(x), y = testing::WithoutRunRecord(y);
     EXPECT_TRUE(x == y) << f << " differs between two runs on the same input";
   }
 }

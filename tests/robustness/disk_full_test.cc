@@ -74,7 +74,7 @@ TEST(DiskFull, TinyTmpfsKeepsTheEarlierOutput) {
   const std::string out = dir + "/mnt/out";
   ASSERT_EQ(RunCalibrate({TestImages("stereo_aprilgrid"), "--out", out}).status, 0);
   const auto before = Snapshot(out);
-  ASSERT_EQ(before.size(), 4u);
+  ASSERT_EQ(before.size(), 5u);  // camchain, config, report, results, stereo
   // Room for the small YAML files but not for report.html (~100 KB).
   FillUp(dir + "/mnt/filler", 16 * 1024);
   const testing::Outcome r = RunCalibrate({TestImages("stereo_checkerboard"), "--out", out});
@@ -94,7 +94,7 @@ TEST(DiskFull, FileSizeLimitKeepsTheEarlierOutput) {
   const std::string out = testing::MakeTempDir("disk_full_rlimit") + "/out";
   ASSERT_EQ(RunCalibrate({TestImages("stereo_aprilgrid"), "--out", out}).status, 0);
   const auto before = Snapshot(out);
-  ASSERT_EQ(before.size(), 4u);
+  ASSERT_EQ(before.size(), 5u);  // camchain, config, report, results, stereo
   rlimit old_limit{};
   ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
   rlimit limit = old_limit;

@@ -314,12 +314,15 @@ TEST(RoundTwo, OutputsAreByteIdenticalWhateverOutdirAndThreads) {
     if (at != std::string::npos) html.erase(at, html.find("</p>", at) - at);
     return html;
   };
+  // results.json: all but the record of the command line and the thread count.
   for (const char* f : {"results.json", "camchain.yaml", "stereo_cam0_cam1.yaml", "report.html"}) {
     std::string first = ReadFileToString(outs[0] + "/" + f);
     if (std::string(f) == "report.html") first = without_times(first);
+    if (std::string(f) == "results.json") first = testing::WithoutRunRecord(first);
     for (int i = 1; i < 3; ++i) {
       std::string other = ReadFileToString(outs[i] + "/" + f);
       if (std::string(f) == "report.html") other = without_times(other);
+      if (std::string(f) == "results.json") other = testing::WithoutRunRecord(other);
       EXPECT_TRUE(first == other) << f << " of run " << i << " differs from run 0";
     }
   }

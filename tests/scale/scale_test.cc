@@ -249,5 +249,33 @@ TEST(WrongTarget, FailsAfterASampleOfImages) {
   EXPECT_EQ(testing::RunCalibrate({good, "--out", out}).status, 0);
 }
 
+// Kalibr's 2-bit-border AprilGrid described with stock 1-bit tags: the probe finds the grid
+// with the other border and says which setting fixes the file; --tag-border 2 on calibrate
+// overrides the file and calibrates.
+TEST(WrongTarget, NamesTheTagBorderThatFindsTheGrid) {
+  const std::string data = testing::CopyDataset("stereo_aprilgrid", "scale_wrong_border");
+  testing::WriteTextFile(data + "/target.yaml",
+                         "target_type: 'aprilgrid'\ntagCols: 6\ntagRows: 6\ntagSize: 0.088\n"
+                         "tagSpacing: 0.3\ntagBorderBits: 1\n");
+  const std::string out = fs::path(data).parent_path().string() + "/out";
+  for (const bool detect : {false, true}) {
+    const testing::Outcome r =
+        detect ? testing::RunCommand("detect", cli::RunDetect, {data, "--out", out + "_obs"})
+               : testing::RunCalibrate({data, "--out", out});
+    EXPECT_EQ(r.status, 2) << r.err;
+    const std::string line = r.ErrorLine();
+    EXPECT_TRUE(Contains(line, data + "/target.yaml: 'tagBorderBits'")) << r.err;
+    EXPECT_TRUE(Contains(line, "describes an AprilGrid with 1-bit tag borders, but none of 8 "
+                               "sample images")) << r.err;
+    EXPECT_TRUE(Contains(line, "they show the AprilGrid with 2-bit tag borders in 8 of 8 images"))
+        << r.err;
+    EXPECT_TRUE(Contains(line, "set tagBorderBits: 2 in the target file (or pass --tag-border 2)"))
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  const testing::Outcome fixed = testing::RunCalibrate({data, "--out", out, "--tag-border", "2"});
+  EXPECT_EQ(fixed.status, 0) << fixed.err;
+}
+
 }  // namespace
 }  // namespace rigcal

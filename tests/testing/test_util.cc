@@ -31,4 +31,15 @@ void WriteTextFile(const std::string& path, const std::string& content) {
   std::ofstream(path, std::ios::binary) << content;
 }
 
+std::string WithoutRunRecord(const std::string& results_json) {
+  std::string s = results_json;
+  const size_t start = s.find("\"command_line\": [");
+  if (start != std::string::npos) s.erase(start, s.find(']', start) + 1 - start);
+  for (const char* key : {"\"threads\": ", "\"threads_used\": "}) {
+    const size_t at = s.find(key);
+    if (at != std::string::npos) s.erase(at, s.find('\n', at) - at);
+  }
+  return s;
+}
+
 }  // namespace rigcal::testing

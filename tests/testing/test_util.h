@@ -18,4 +18,10 @@ std::string MakeTempDir(const std::string& name);
 // Writes `content` to `path` (creating the parent folder).
 void WriteTextFile(const std::string& path, const std::string& content);
 
+// results.json's text without what records how the run was made, not what it found: the
+// command line (it names OUTDIR) and the thread count (provenance.options.threads and
+// provenance.threads_used). Everything else is kept byte for byte, for comparisons of runs
+// that promise the same results for any OUTDIR and --threads.
+std::string WithoutRunRecord(const std::string& results_json);
+
 }  // namespace rigcal::testing

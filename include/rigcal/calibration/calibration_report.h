@@ -243,12 +243,29 @@ struct RigReport {
   bool AllConnected() const;
 };
 
+// How a run was made, for results.json's "provenance". Calibrate fills `version`; the
+// program that calls it (`rigcal calibrate`) fills the command line and its options.
+struct RunProvenance {
+  std::string version;                    // rigcal::Version() of the library that ran
+  std::vector<std::string> command_line;  // the arguments as given, program name first
+  // The run's options under the keys `rigcal calibrate --config` reads (its flags without
+  // the dashes), resolved: defaults filled in, "auto" thread counts made concrete.
+  struct Option {
+    std::string key;
+    std::vector<std::string> values;  // one entry, or one per value for a list option
+    bool list = false;                // written as a list even with one value
+    bool number = false;              // written as a number, not a string
+  };
+  std::vector<Option> options;
+};
+
 struct CalibrationReport {
   std::string dataset;      // dataset folder or observations folder
   std::string target_file;  // target.yaml used
   // The options the run was made with, checked and resolved (num_threads: the threads used),
   // so that a run can be described and repeated.
   CalibrateOptions options;
+  RunProvenance provenance;
   std::vector<CameraReport> cameras;
   // Every pair that was estimated: the consecutive pairs cam(i) -> cam(i+1) and, with three or
   // more cameras, every other pair whose cameras see a common board; sorted by (a, b).

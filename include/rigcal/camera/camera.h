@@ -16,6 +16,8 @@ namespace rigcal {
 int CameraModelNumParams(CameraModelId model_id);
 // Comma-separated parameter names in storage order, e.g. "fx, fy, cx, cy, k1, k2, p1, p2".
 std::string CameraModelParamsInfo(CameraModelId model_id);
+// The same names as a list: {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"}.
+std::vector<std::string> CameraModelParamNames(CameraModelId model_id);
 // rigcal / CLI name of the model: "pinhole-radtan" or "pinhole-equi".
 std::string CameraModelName(CameraModelId model_id);
 // Kalibr camchain.yaml `distortion_model` of the model: "radtan" or "equidistant".

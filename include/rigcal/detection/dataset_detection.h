@@ -53,12 +53,17 @@ DatasetDetection DetectDataset(const Dataset& dataset, const TargetSet& targets,
 // Up to `max_images` readable images, spread evenly over the frames and the cameras, are
 // checked for the target's boards (AprilGrids: the detector; checkerboards: OpenCV's classic
 // search with its fast pre-check, not the whole cascade, which takes seconds on an image
-// without the pattern) and, when none is found, for what they show instead: AprilTag
-// tag36h11 markers of either border width, for a target without AprilGrids.
+// without the pattern) and, when none is found, for what they show instead: the target's
+// AprilGrids with the other tag border width (tagBorderBits 1 or 2), or, for a target without
+// AprilGrids, AprilTag tag36h11 markers of either border width.
 struct TargetProbe {
   int num_probed = 0;          // readable probe images
   int num_with_target = 0;     // probe images that show the target's boards
   int num_with_tags = 0;       // probe images with AprilTag markers (checked only when needed)
+  // Probe images that show the target's AprilGrids with the other tag border width, and
+  // that width (1 or 2; 0 when none does).
+  int num_with_other_border = 0;
+  int other_border_bits = 0;
   std::string example_path;    // a probe image (for messages)
   // What the images seem to show instead of the target, e.g. "AprilTag tag36h11 markers
   // (an AprilGrid?) in 8 of 8 images", or empty when they show the target or nothing known.

@@ -14,7 +14,9 @@
 //     - [r31, r32, r33, tz]
 //     - [0.0, 0.0, 0.0, 1.0]
 //
-// On read, Kalibr's other per-camera keys rostopic, cam_overlaps, T_cam_imu and
+//     rostopic: /cam1/image_raw              # read and written (Kalibr's tools need it)
+//
+// On read, Kalibr's other per-camera keys cam_overlaps, T_cam_imu and
 // timeshift_cam_imu are accepted and ignored; any other key is an error.
 // T_cn_cnm1 is optional (a camchain may give intrinsics only) but only for
 // cameras n >= 1.
@@ -54,6 +56,8 @@ struct CamchainCamera {
   // Kalibr's cam_overlaps: the cameras that see a board together with this one. Written when
   // set; ignored on read.
   std::optional<std::vector<int>> cam_overlaps;
+  // Kalibr's rostopic (its camera-IMU tools require one per camera). Read, and written when set.
+  std::optional<std::string> rostopic;
 };
 
 struct Camchain {
