@@ -1,10 +1,16 @@
+include(GNUInstallDirs)
+
 # rigcal_add_library(NAME SRCS a.cc b.cc DEPS dep1 dep2 [PRIVATE_DEPS ...])
-# Creates target rigcal_<NAME> with the project's include dir and warnings.
+# Creates target rigcal_<NAME> with the project's include dir and warnings, installed
+# (cmake --install) as lib/librigcal_<NAME>.a and exported as rigcal::<NAME>.
 function(rigcal_add_library name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(rigcal_${name} STATIC ${ARG_SRCS})
-  target_include_directories(rigcal_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(rigcal_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(rigcal_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(rigcal_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS rigcal_${name} EXPORT rigcalTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   rigcal_set_warnings(rigcal_${name})
 endfunction()
 

@@ -40,3 +40,26 @@ add_subdirectory(simulation)
 add_subdirectory(calibration)
 add_subdirectory(report)
 add_subdirectory(cli)
+
+# The installed library: `find_package(rigcal)` gives rigcal::rigcal (every module; or
+# rigcal::<module> for one), its dependencies found by rigcalConfig.cmake. In this build
+# tree the same target is rigcal::rigcal too.
+add_library(rigcal_library INTERFACE)
+target_link_libraries(rigcal_library INTERFACE
+  rigcal_cli rigcal_report rigcal_calibration rigcal_simulation rigcal_simulation_opencv
+  rigcal_odometry rigcal_pose rigcal_detection rigcal_render rigcal_uncertainty rigcal_rig
+  rigcal_estimation rigcal_io rigcal_data rigcal_board rigcal_camera rigcal_camera_opencv
+  rigcal_geometry rigcal_util)
+set_target_properties(rigcal_library PROPERTIES EXPORT_NAME rigcal)
+add_library(rigcal::rigcal ALIAS rigcal_library)
+install(TARGETS rigcal_library EXPORT rigcalTargets)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/rigcal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(RIGCAL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rigcal)
+install(EXPORT rigcalTargets NAMESPACE rigcal:: DESTINATION ${RIGCAL_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rigcalConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/rigcalConfig.cmake INSTALL_DESTINATION ${RIGCAL_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rigcalConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rigcalConfig.cmake ${PROJECT_BINARY_DIR}/rigcalConfigVersion.cmake
+  DESTINATION ${RIGCAL_CMAKE_DIR})

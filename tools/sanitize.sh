@@ -10,6 +10,8 @@
 #  - simulation/*: the Monte Carlo and paper-scenario suites, thousands of Ceres
 #    solves over synthetic data that the other suites already cover;
 #  - the benchmarks in tools/bench (not tests).
+# And install/consumer_project, which builds a project of its own against the installed
+# libraries without the sanitizer flags (it runs in tools/test.sh).
 # The full-length render fixtures (render/full_*, detection/render_*) run the
 # Release build's rigcal (./build/rigcal, when tools/build.sh has made it):
 # under ASan each takes minutes. The renderer's own tests still run here.
@@ -41,5 +43,5 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:dete
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 ctest --test-dir build-asan --output-on-failure --parallel "$jobs" --timeout 1200 \
-  -E '^simulation/' "$@"
+  -E '^(simulation|install)/' "$@"
 echo "sanitize: finished in $(( $(date +%s) - start )) s"
