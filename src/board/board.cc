@@ -51,6 +51,8 @@ const char* BoardTypeName(BoardType type) {
       return "aprilgrid";
     case BoardType::kCheckerboard:
       return "checkerboard";
+    case BoardType::kPointSet:
+      return "point set";
   }
   return "unknown";
 }
@@ -143,7 +145,34 @@ const Eigen::Vector3d& Board::CornerPoint(int corner_id) const {
   return it->second;
 }
 
+Board MakePointSetBoard(std::map<int, Eigen::Vector3d> corners, int board_id) {
+  if (board_id < 0) {
+    throw InputError("", "board", "is " + std::to_string(board_id) + "; board ids are >= 0");
+  }
+  if (corners.empty()) {
+    throw InputError("", "x,y,z", "board " + std::to_string(board_id) + " has no corners");
+  }
+  for (const auto& [id, p] : corners) {
+    if (!p.allFinite() || std::abs(p.z()) > 1e-9) {
+      std::ostringstream what;
+      what << "corner " << id << " of board " << board_id << " is at (" << p.x() << ", " << p.y()
+           << ", " << p.z() << ") m; board corners lie on the board plane, z = 0";
+      throw InputError("", "x,y,z", what.str());
+    }
+  }
+  Board board;
+  board.type_ = BoardType::kPointSet;
+  board.id_ = board_id;
+  board.corners_ = std::move(corners);
+  return board;
+}
+
 Eigen::Vector2d Board::Size() const {
+  if (IsPointSet()) {
+    Eigen::Vector2d size = Eigen::Vector2d::Zero();
+    for (const auto& [id, p] : corners_) size = size.cwiseMax(p.head<2>());
+    return size;
+  }
   if (IsCheckerboard()) {
     return Eigen::Vector2d((checkerboard_.cols - 1) * checkerboard_.col_spacing,
                            (checkerboard_.rows - 1) * checkerboard_.row_spacing);
@@ -207,6 +236,10 @@ std::string Board::Description() const {
         << " tags (tagRows x tagCols), tagSize " << aprilgrid_.tag_size << " m, tagSpacing "
         << aprilgrid_.tag_spacing << ", tag ids " << FirstTagId() << ".." << LastTagId()
         << (aprilgrid_.tag_border_bits == 1 ? ", 1-bit tag border" : "");
+  } else if (IsPointSet()) {
+    const Eigen::Vector2d size = Size();
+    out << "point set of " << NumCorners() << " corners (board coordinates from the observation "
+        << "files), extent " << size.x() << " x " << size.y() << " m";
   } else {
     out << "checkerboard " << checkerboard_.rows << "x" << checkerboard_.cols
         << " inner corners (targetRows x targetCols), spacing " << checkerboard_.row_spacing

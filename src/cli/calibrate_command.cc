@@ -331,6 +331,9 @@ int DetectCalibrateAndWrite(RunSetup setup, const CalibrateOptions& options,
   const Clock::time_point t_detect = Clock::now();
   if (!observations_dir.empty()) {
     input->cameras = ReadObservationsFolder(observations_dir);
+    if (input->target_file.empty()) {
+      input->targets = TargetFromObservations(input->cameras, observations_dir);
+    }
     CheckObservations(observations_dir, options, input);
   } else {
     const DatasetDetectionOptions& detect_options = setup.detection;
@@ -466,7 +469,9 @@ int RunCalibrate(int argc, char** argv) {
   ConfigKeys config_keys;
   AddConfigOption(app, &config_keys);
   app.add_option("DATASET", dataset_dir, "dataset folder (cam0/, cam1/, ... or left*/right* images)");
-  app.add_option("--target", target_path, "target.yaml (default: DATASET/target.yaml)");
+  app.add_option("--target", target_path,
+                 "target.yaml (default: DATASET/target.yaml; with --observations and no target "
+                 "file, the boards are the CSV files' board coordinates)");
   app.add_option("--intrinsics", intrinsics_path,
                  "camchain.yaml with known intrinsics for every camera (not calibrated then)");
   app.add_option("--observations", observations_dir,
@@ -538,11 +543,13 @@ int RunCalibrate(int argc, char** argv) {
         fs::exists(fs::path(dataset_dir) / "target.yaml")) {
       target_path = (fs::path(dataset_dir) / "target.yaml").string();
     }
-    if (target_path.empty()) {
+    if (target_path.empty() && observations_dir.empty()) {
       throw InputError(input.dataset, "target.yaml",
                        "no target.yaml in the dataset folder; pass --target FILE");
     }
-    input.targets = ReadTargetYaml(target_path);
+    // Observations without a target file: the boards are the files' board coordinates
+    // (read with them, DetectCalibrateAndWrite).
+    if (!target_path.empty()) input.targets = ReadTargetYaml(target_path);
     input.target_file = target_path;
     setup.detection.num_threads = threads;
     setup.detection.detector.max_image_pixels = max_pixels;
@@ -557,7 +564,7 @@ int RunCalibrate(int argc, char** argv) {
     };
     if (!dataset_dir.empty()) add("dataset", {dataset_dir});
     if (!observations_dir.empty()) add("observations", {observations_dir});
-    add("target", {target_path});
+    if (!target_path.empty()) add("target", {target_path});
     if (!intrinsics_path.empty()) add("intrinsics", {intrinsics_path});
     std::vector<std::string> model_names;
     for (CameraModelId id : options.camera_models) model_names.push_back(CameraModelName(id));

@@ -228,4 +228,53 @@ std::vector<CameraObservations> ReadObservationsFolder(const std::string& dir) {
   return cams;
 }
 
+TargetSet TargetFromObservations(const std::vector<CameraObservations>& cameras,
+                                 const std::string& dir) {
+  namespace fs = std::filesystem;
+  struct Seen {
+    Eigen::Vector3d point;
+    std::string where;  // "cam0.csv, frame 17"
+  };
+  std::map<int, std::map<int, Seen>> boards;  // board id -> corner id -> first row
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    const std::string file = "cam" + std::to_string(c) + ".csv";
+    for (const FrameObservations& f : cameras[c].frames) {
+      for (const BoardObservation& b : f.result.boards) {
+        for (const CornerObservation& corner : b.corners) {
+          const std::string where = file + ", frame " + f.frame_id;
+          const auto [it, inserted] =
+              boards[b.board_id].try_emplace(corner.corner_id, Seen{corner.point_in_board, where});
+          if (inserted || (it->second.point - corner.point_in_board).norm() <= 1e-6) continue;
+          const auto xyz = [](const Eigen::Vector3d& p) {
+            char buf[96];
+            std::snprintf(buf, sizeof(buf), "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+            return std::string(buf);
+          };
+          throw InputError((fs::path(dir) / file).string(), "x,y,z",
+                           "frame " + f.frame_id + ", board " + std::to_string(b.board_id) +
+                               ", corner " + std::to_string(corner.corner_id) + " is at " +
+                               xyz(corner.point_in_board) + " m but at " + xyz(it->second.point) +
+                               " m in " + it->second.where +
+                               "; without a target file every row of a corner must give the "
+                               "same board coordinates (or pass --target)");
+        }
+      }
+    }
+  }
+  std::vector<Board> out;
+  for (const auto& [id, corners] : boards) {
+    std::map<int, Eigen::Vector3d> points;
+    for (const auto& [corner_id, seen] : corners) points.emplace(corner_id, seen.point);
+    try {
+      out.push_back(MakePointSetBoard(std::move(points), id));
+    } catch (const InputError& e) {
+      throw InputError(dir, e.field(), e.problem());
+    }
+  }
+  if (out.empty()) {
+    throw InputError(dir, "", "holds no corner rows: no board to calibrate with");
+  }
+  return TargetSet(std::move(out));
+}
+
 }  // namespace rigcal

@@ -358,7 +358,10 @@ std::string HtmlReportString(const CalibrationReport& report) {
     h += "</ul></div>\n";
   }
   h += "<h1>rigcal calibration report</h1>\n<p>Dataset: " + Escape(report.dataset) +
-       "<br>Target: " + Escape(report.target_file) + "</p>\n";
+       "<br>Target: " +
+       (report.target_file.empty() ? std::string("the observation files' board coordinates")
+                                   : Escape(report.target_file)) +
+       "</p>\n";
   h += Format("<p>Times: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s.</p>\n",
               report.times.detection_s, report.times.intrinsics_s, report.times.extrinsics_s);
   h += "<h2>Cameras</h2>\n";

@@ -329,7 +329,8 @@ std::string ResultsJsonString(const CalibrationReport& report) {
   j["rigcal_results_version"] = 1;
   j["provenance"] = ProvenanceJson(report);
   j["dataset"] = report.dataset;
-  j["target"] = report.target_file;
+  // null: no target file, the boards are the observation files' board coordinates.
+  j["target"] = report.target_file.empty() ? Json(nullptr) : Json(report.target_file);
   j["conventions"] =
       "T is T_cn_cnm1 (maps points of cam(n-1) into cam(n)); cov is 6x6 over [omega; v] "
       "(rad, m) of a left perturbation T = exp(delta) * T_hat of T_cn_cnm1; sigma_trans_m "

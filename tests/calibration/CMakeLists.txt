@@ -30,6 +30,13 @@ rigcal_add_test(calibration kalibr_interop_test
 set_tests_properties(calibration/kalibr_interop_test PROPERTIES
   FIXTURES_REQUIRED rendered_surround_aprilgrid)
 
+# --observations without a target file (issue 20).
+rigcal_add_test(calibration observations_test
+  SRCS observations_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_io)
+set_tests_properties(calibration/observations_test PROPERTIES
+  FIXTURES_REQUIRED rendered_line_mixed)
+
 # Model C with monocular visual odometry for a camera that sees no board (issue 9).
 rigcal_add_test(calibration visual_odometry_calibrate_test
   SRCS visual_odometry_calibrate_test.cc

@@ -73,4 +73,27 @@ Rigid3 GroundTruth(const std::string& set) {
   return *gt.cameras.at(1).T_cn_cnm1;
 }
 
+std::vector<Rigid3> TrueRig(const std::string& set_dir) {
+  const Camchain gt = ReadCamchainYaml(set_dir + "/groundtruth/camchain.yaml");
+  std::vector<Rigid3> T(gt.cameras.size());
+  for (size_t k = 1; k < T.size(); ++k) T[k] = *gt.cameras[k].T_cn_cnm1 * T[k - 1];
+  return T;
+}
+
+PoseCheck CheckCamera(const Json& camera, const Rigid3& truth) {
+  const Rigid3 T = JsonTransform(camera["T_cam_ref"]);
+  const Vector6d e = LogSE3(T * truth.Inverse());
+  PoseCheck c;
+  c.rot_deg = e.head<3>().norm() * (180.0 / M_PI);
+  c.trans_mm = 1e3 * (T * truth.Inverse()).translation.norm();
+  double rot = 0, trans = 0;
+  for (int i = 0; i < 3; ++i) {
+    rot += camera["cov"][i][i].get<double>();
+    trans += camera["cov"][i + 3][i + 3].get<double>();
+  }
+  c.sigma_rot_deg = std::sqrt(rot) * (180.0 / M_PI);
+  c.sigma_trans_mm = 1e3 * std::sqrt(trans);
+  return c;
+}
+
 }  // namespace rigcal::calibrate_test

@@ -46,4 +46,14 @@ ModelError ErrorOf(const Json& model, const Rigid3& truth);
 // T_cam1_cam0 of a rendered set's groundtruth/camchain.yaml.
 Rigid3 GroundTruth(const std::string& set);
 
+// Every camera's T_camk_cam0 of a set's groundtruth/camchain.yaml (the chain composed).
+std::vector<Rigid3> TrueRig(const std::string& set_dir);
+
+// Error of results.json's rig camera (rig.cameras[k]) against the truth, with its own sigmas
+// (sqrt of the trace of the rotation and translation blocks of its covariance).
+struct PoseCheck {
+  double trans_mm = 0, rot_deg = 0, sigma_trans_mm = 0, sigma_rot_deg = 0;
+};
+PoseCheck CheckCamera(const Json& camera, const Rigid3& truth);
+
 }  // namespace rigcal::calibrate_test

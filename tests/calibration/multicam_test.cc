@@ -32,35 +32,6 @@ using namespace calibrate_test;
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 // T_camk_cam0 of every camera from a set's groundtruth/camchain.yaml (chained T_cn_cnm1).
-std::vector<Rigid3> TrueRig(const std::string& set_dir) {
-  const Camchain gt = ReadCamchainYaml(set_dir + "/groundtruth/camchain.yaml");
-  std::vector<Rigid3> T(gt.cameras.size());
-  for (size_t k = 1; k < T.size(); ++k) T[k] = *gt.cameras[k].T_cn_cnm1 * T[k - 1];
-  return T;
-}
-
-struct PoseCheck {
-  double trans_mm = 0, rot_deg = 0, sigma_trans_mm = 0, sigma_rot_deg = 0;
-};
-
-// Error of results.json's rig camera against the truth, with its own sigmas
-// (sqrt of the trace of the rotation and translation blocks of its covariance).
-PoseCheck CheckCamera(const Json& camera, const Rigid3& truth) {
-  const Rigid3 T = JsonTransform(camera["T_cam_ref"]);
-  const Vector6d e = LogSE3(T * truth.Inverse());
-  PoseCheck c;
-  c.rot_deg = e.head<3>().norm() * kRadToDeg;
-  c.trans_mm = 1e3 * (T * truth.Inverse()).translation.norm();
-  double rot = 0, trans = 0;
-  for (int i = 0; i < 3; ++i) {
-    rot += camera["cov"][i][i].get<double>();
-    trans += camera["cov"][i + 3][i + 3].get<double>();
-  }
-  c.sigma_rot_deg = std::sqrt(rot) * kRadToDeg;
-  c.sigma_trans_mm = 1e3 * std::sqrt(trans);
-  return c;
-}
-
 const Json* FindEdge(const Json& rig, const std::string& a, const std::string& b) {
   for (const Json& e : rig["graph"]["edges"]) {
     if (e["from"] == a && e["to"] == b) return &e;

@@ -26,9 +26,12 @@
 
 namespace rigcal {
 
-enum class BoardType { kAprilGrid, kCheckerboard };
+// kPointSet: a planar board known only by its corners' coordinates, as observation CSV
+// files give them (`rigcal calibrate --observations DIR` without a target file: a
+// detector rigcal does not have). Nothing can be detected or rendered with it.
+enum class BoardType { kAprilGrid, kCheckerboard, kPointSet };
 
-// "aprilgrid" or "checkerboard" (the target_type values of target.yaml).
+// "aprilgrid", "checkerboard" (the target_type values of target.yaml) or "point set".
 const char* BoardTypeName(BoardType type);
 
 // Number of codes of the tag36h11 family (ids 0..586), the family of every
@@ -80,12 +83,18 @@ Board MakeAprilGrid(const AprilGridParams& params, int board_id = 0);
 // and for a negative board_id (field "id").
 Board MakeCheckerboard(const CheckerboardParams& params, int board_id = 0);
 
-// One planar target. Build it with MakeAprilGrid / MakeCheckerboard.
+// A point-set board (BoardType::kPointSet) from corner id -> point_in_board (metres, z = 0).
+// Throws InputError (empty file; field "x,y,z") for no corners, a non-finite point, or a
+// point off the board plane (|z| > 1e-9 m), and for a negative board_id (field "board").
+Board MakePointSetBoard(std::map<int, Eigen::Vector3d> corners, int board_id);
+
+// One planar target. Build it with MakeAprilGrid / MakeCheckerboard / MakePointSetBoard.
 class Board {
  public:
   BoardType type() const { return type_; }
   bool IsAprilGrid() const { return type_ == BoardType::kAprilGrid; }
   bool IsCheckerboard() const { return type_ == BoardType::kCheckerboard; }
+  bool IsPointSet() const { return type_ == BoardType::kPointSet; }
   // Board id (distinguishes boards of a TargetSet), >= 0.
   int id() const { return id_; }
   // Parameters; RIGCAL_CHECK-fails (CheckError) when the board has the other type.
@@ -99,8 +108,9 @@ class Board {
   // Point of a corner in the board frame; CheckError when the id is not on this board.
   const Eigen::Vector3d& CornerPoint(int corner_id) const;
 
-  // Extent of the pattern: x and y of the last corner (checkerboard) or of
-  // the outer top-right corner of the last tag (AprilGrid), metres.
+  // Extent of the pattern: x and y of the last corner (checkerboard), of the
+  // outer top-right corner of the last tag (AprilGrid), or the largest x and y
+  // of the corners (point set), metres.
   Eigen::Vector2d Size() const;
 
   // --- AprilGrid only (CheckError on a checkerboard) ---
@@ -132,6 +142,7 @@ class Board {
  private:
   friend Board MakeAprilGrid(const AprilGridParams& params, int board_id);
   friend Board MakeCheckerboard(const CheckerboardParams& params, int board_id);
+  friend Board MakePointSetBoard(std::map<int, Eigen::Vector3d> corners, int board_id);
   friend class TargetSet;  // WithCopy renames a copy
   Board() = default;
 

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "rigcal/board/board.h"
 #include "rigcal/data/observation.h"
 
 namespace rigcal {
@@ -56,5 +57,13 @@ CameraObservations ReadObservationsCsv(const std::string& path);
 // DIR/cam0.csv, DIR/cam1.csv, ... numbered contiguously from cam0. Throws
 // InputError naming the folder when it has no cam0.csv.
 std::vector<CameraObservations> ReadObservationsFolder(const std::string& dir);
+
+// The target an observations folder implies when no target file is given ("bring your own
+// detector"): one point-set board (MakePointSetBoard) per board id, holding every corner id
+// the files name at the coordinates they give. Throws InputError naming DIR/camN.csv and the
+// row's frame, board and corner when a corner's coordinates differ by more than 1e-6 m
+// between rows (a board must keep its geometry), or a point lies off the board plane.
+TargetSet TargetFromObservations(const std::vector<CameraObservations>& cameras,
+                                 const std::string& dir);
 
 }  // namespace rigcal
