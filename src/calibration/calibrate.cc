@@ -116,8 +116,14 @@ void FillPlotData(const Camera& camera, const CameraObservations& obs,
   const size_t step = std::max<size_t>(1, total / kMaxPoints);
   size_t k = 0;
   for (const FrameObservations& f : obs.frames) {
+    double frame_rms = -1.0;
+    bool frame_usable = true;
     for (const BoardObservation& b : f.result.boards) {
       const BoardPose* pose = poses.Find(f.frame_id, b.board_id);
+      if (pose != nullptr && pose->HasPose()) {
+        frame_rms = std::max(frame_rms, pose->rms_px);
+        frame_usable = frame_usable && pose->IsUsable();
+      }
       for (const CornerObservation& c : b.corners) {
         if (k++ % step != 0) continue;
         out->corner_pixels.push_back(c.pixel);
@@ -127,6 +133,11 @@ void FillPlotData(const Camera& camera, const CameraObservations& obs,
           out->residuals.push_back(c.pixel - predicted);
         }
       }
+    }
+    if (frame_rms >= 0.0) {
+      out->frame_ids.push_back(f.frame_id);
+      out->frame_rms_px.push_back(frame_rms);
+      out->frame_usable.push_back(frame_usable);
     }
   }
 }

@@ -31,6 +31,30 @@ std::string Img(const std::string& png, const std::string& alt) {
          "\">";
 }
 
+// Reprojection RMS of every frame's board pose, in frame order: a frame that does not fit
+// (a blurred image, a mis-detection, a moved board) stands out, and the ones the calibration
+// left out are red. Empty when the camera has no board poses.
+std::string FrameErrorPlot(const CameraReport& c) {
+  if (c.frame_rms_px.empty()) return "";
+  LineSeries used{"used", {}, {}, 0, 1, true, false};
+  LineSeries left_out{"left out", {}, {}, 3, 1, true, false};
+  for (size_t i = 0; i < c.frame_rms_px.size(); ++i) {
+    LineSeries& s = c.frame_usable[i] ? used : left_out;
+    s.x.push_back(static_cast<double>(i));
+    s.y.push_back(c.frame_rms_px[i]);
+  }
+  LinePanel panel;
+  panel.x_label = "frame (" + Escape(c.frame_ids.front()) + " .. " + Escape(c.frame_ids.back()) +
+                  ")";
+  panel.y_label = "RMS (px)";
+  panel.x_min = -0.5;
+  panel.x_max = c.frame_rms_px.size() - 0.5;
+  if (!used.x.empty()) panel.series.push_back(used);
+  if (!left_out.x.empty()) panel.series.push_back(left_out);
+  PlotStyle style{560, 360, "Reprojection RMS per frame " + c.name, "", ""};
+  return Img(LinePlotPng({panel}, style), style.title);
+}
+
 std::string CameraSection(const CameraReport& c) {
   std::string h = "<h3>" + Escape(c.name) + "</h3>\n<p>" +
                   Escape(CameraModelName(c.camera.model_id)) + " " +
@@ -79,8 +103,27 @@ std::string CameraSection(const CameraReport& c) {
                  "Corner coverage " + c.name, "u (px)", "v (px, down)"};
   h += "<div class=\"plots\">" + Img(ScatterPlotPng(c.residuals, scatter), scatter.title) +
        Img(HeatMapPng(c.corner_pixels, c.camera.width, c.camera.height, 32, heat), heat.title) +
-       "</div>\n";
+       FrameErrorPlot(c) + "</div>\n";
   return h;
+}
+
+// Bins of the theta histogram for the data: from 0 to a round number above the largest
+// rotation (video-rate motions are all a few degrees; hand-held views reach 90 and more),
+// in steps of 1, 2, 5, 10 or 20 degrees, 6 to 30 bins.
+struct ThetaBins {
+  double hi = 180.0;
+  int count = 36;
+};
+ThetaBins BinsFor(const std::vector<double>& theta_deg) {
+  double largest = 0.0;
+  for (double t : theta_deg) {
+    if (std::isfinite(t)) largest = std::max(largest, t);
+  }
+  for (double step : {0.5, 1.0, 2.0, 5.0, 10.0, 20.0}) {
+    const int count = std::max(6, static_cast<int>(std::floor(largest / step)) + 1);
+    if (count <= 30 || step == 20.0) return {count * step, count};
+  }
+  return {};
 }
 
 std::string PairSection(const CalibrationReport& report, const PairReport& p) {
@@ -156,7 +199,8 @@ std::string PairSection(const CalibrationReport& report, const PairReport& p) {
   }
   if (!theta_deg.empty()) {
     PlotStyle hist{520, 360, "Rotation magnitude of the motions (Model C)", "theta (deg)", "motions"};
-    h += Img(HistogramPng(theta_deg, 0.0, 180.0, 36, hist), hist.title);
+    const ThetaBins bins = BinsFor(theta_deg);
+    h += Img(HistogramPng(theta_deg, 0.0, bins.hi, bins.count, hist), hist.title);
   }
   return h + "</div>\n";
 }

@@ -58,7 +58,12 @@ class PngCanvas {
     pls_->scol0(kRed, 214, 39, 40);
     pls_->scol0(kPurple, 148, 103, 189);
     pls_->init();
-    pls_->schr(0.0, 0.8);
+    // Characters at 1.1x PLplot's default (readable at the report's plot sizes), and numeric
+    // labels written out up to 6 digits (0.0005, 1200) instead of PLplot's "(x10^-4)"
+    // multiplier at the corner of the axis, which readers miss.
+    pls_->schr(0.0, 1.1);
+    pls_->sxax(6, 0);
+    pls_->syax(6, 0);
   }
   ~PngCanvas() {
     std::remove(path_.c_str());
@@ -149,21 +154,26 @@ void DrawPanel(plstream& pls, const LinePanel& panel, double vx0, double vx1, do
   pls.box("g", 0.0, 0, "g", 0.0, 0);
   pls.col0(kAxes);
   pls.box("bcnst", 0.0, 0, panel.log_y ? "bcnstvl" : "bcnstv", 0.0, 0);
-  pls.lab(panel.x_label.c_str(), panel.y_label.c_str(), panel.title.c_str());
+  pls.lab(panel.x_label.c_str(), "", panel.title.c_str());
+  pls.mtex("l", 6.0, 0.5, 0.5, panel.y_label.c_str());  // clear of 6-digit tick labels
   pls.ssym(0.0, 0.6);
   // PLplot clips to the viewport: points outside the x range (close-ups) are cut off.
   for (size_t k = 0; k < panel.series.size(); ++k) {
     const LineSeries& s = panel.series[k];
     const int colour = kPalette[((s.colour % 6) + 6) % 6];
+    pls.ssym(0.0, s.lines ? 0.6 : 1.6);
     pls.col0(colour);
     pls.lsty(std::max(1, std::min(8, s.line_style)));
     std::vector<PLFLT> xs, ys;
     const auto flush = [&]() {
-      if (xs.size() >= 2) pls.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      if (s.lines && xs.size() >= 2) {
+        pls.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      }
       if (s.markers && !xs.empty()) {
         pls.lsty(1);
+        // Markers alone carry the plot: large filled dots (symbol 17), whatever the colour.
         pls.poin(static_cast<PLINT>(xs.size()), xs.data(), ys.data(),
-                 kSymbols[((s.colour % 6) + 6) % 6]);
+                 s.lines ? kSymbols[((s.colour % 6) + 6) % 6] : 17);
         pls.lsty(std::max(1, std::min(8, s.line_style)));
       }
       xs.clear();
@@ -197,11 +207,12 @@ void DrawLegend(plstream& pls, const LinePanel& panel, double x0, double x1, dou
     PLFLT lx[2] = {0.0, 0.22}, ly[2] = {y, y};
     pls.col0(kPalette[((s.colour % 6) + 6) % 6]);
     pls.lsty(std::max(1, std::min(8, s.line_style)));
-    pls.line(2, lx, ly);
+    if (s.lines) pls.line(2, lx, ly);
     pls.lsty(1);
     if (s.markers) {
       PLFLT mx[1] = {0.11}, my[1] = {y};
-      pls.poin(1, mx, my, kSymbols[((s.colour % 6) + 6) % 6]);
+      pls.ssym(0.0, s.lines ? 0.6 : 1.6);
+      pls.poin(1, mx, my, s.lines ? kSymbols[((s.colour % 6) + 6) % 6] : 17);
     }
     pls.col0(kAxes);
     pls.ptex(0.27, y, 1.0, 0.0, 0.0, s.name.c_str());
@@ -221,7 +232,7 @@ std::string LinePlotPng(const std::vector<LinePanel>& panels, const PlotStyle& s
     if (p.legend && !p.series.empty() && legend == nullptr) legend = &p;
   }
   // Legend in its own column on the right, so that it never hides a curve.
-  const double left = 0.07, gap = 0.07, bottom = 0.12;
+  const double left = 0.15, gap = 0.09, bottom = 0.14;
   const double right = legend != nullptr ? 0.80 : 0.98;
   const double top = style.title.empty() ? 0.92 : 0.84;
   const double w = (right - left - gap * (n - 1)) / n;
@@ -274,13 +285,28 @@ std::string HeatMapPng(const std::vector<Eigen::Vector2d>& points, int width, in
   PLFLT pos[2] = {0.0, 1.0}, red[2] = {1.0, 0.8}, green[2] = {1.0, 0.1}, blue[2] = {1.0, 0.1};
   canvas.pls().scmap1l(true, n_levels, pos, red, green, blue, nullptr);
   // Window with y reversed, so that image row 0 is at the top as in the image.
-  canvas.pls().adv(0);
-  canvas.pls().vpas(0.1, 0.95, 0.12, 0.9, static_cast<double>(height) / width);
-  canvas.pls().wind(0, width, height, 0);
-  canvas.pls().image(rows.data(), nx, ny, 0, width, 0, height, 0, max_count, 0, width, 0, height);
-  canvas.pls().col0(kAxes);
-  canvas.pls().box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-  canvas.pls().lab(style.x_label.c_str(), style.y_label.c_str(), style.title.c_str());
+  plstream& pls = canvas.pls();
+  pls.adv(0);
+  pls.vpas(0.1, 0.84, 0.12, 0.9, static_cast<double>(height) / width);
+  pls.wind(0, width, height, 0);
+  pls.image(rows.data(), nx, ny, 0, width, 0, height, 0, max_count, 0, width, 0, height);
+  pls.col0(kAxes);
+  pls.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  pls.lab(style.x_label.c_str(), style.y_label.c_str(), style.title.c_str());
+  // Colour bar: corners per cell, 0 (white) to the fullest cell, beside the map.
+  PLFLT xmin, xmax, ymin, ymax;
+  pls.gvpd(xmin, xmax, ymin, ymax);
+  constexpr int kSteps = 64;
+  std::vector<PLFLT> ramp(kSteps);
+  for (int i = 0; i < kSteps; ++i) ramp[i] = max_count * i / (kSteps - 1.0);
+  PLFLT* ramp_rows[1] = {ramp.data()};
+  pls.vpor(0.88, 0.91, ymin, ymax);
+  pls.wind(0.0, 1.0, 0.0, max_count);
+  pls.image(ramp_rows, 1, kSteps, 0.0, 1.0, 0.0, max_count, 0, max_count, 0.0, 1.0, 0.0,
+            max_count);
+  pls.col0(kAxes);
+  pls.box("bc", 0.0, 0, "bcmstv", 0.0, 0);
+  pls.mtex("r", 4.0, 0.5, 0.5, "corners per cell");
   return canvas.Finish();
 }
 
@@ -321,7 +347,7 @@ std::string GroupedBarsPng(const std::vector<std::string>& labels,
       if (std::isfinite(v)) top = std::max(top, v);
     }
   }
-  top = top > 0.0 ? 1.25 * top : 1.0;
+  top = top > 0.0 ? 1.45 * top : 1.0;  // headroom for the legend
   PngCanvas canvas(style);
   canvas.pls().col0(kAxes);
   canvas.pls().env(0.0, n, 0.0, top, 0, -2);
@@ -345,10 +371,15 @@ std::string GroupedBarsPng(const std::vector<std::string>& labels,
       canvas.pls().fill(4, x, y);
     }
   }
-  // Legend as text in the top-left corner, one line per series.
+  // Legend in the top-left corner: a filled swatch in the series' colour and its name.
   for (int k = 0; k < s; ++k) {
+    const double y1 = top * (0.97 - 0.075 * k), y0 = y1 - 0.045 * top;
+    const double x0 = 0.03 * n, x1 = x0 + 0.05 * n;
+    PLFLT x[4] = {x0, x0, x1, x1}, y[4] = {y0, y1, y1, y0};
     canvas.pls().col0(colours[k % 3]);
-    canvas.pls().mtex("t", -1.5 - 1.3 * k, 0.02, 0.0, ("#(229) " + series_names[k]).c_str());
+    canvas.pls().fill(4, x, y);
+    canvas.pls().col0(kAxes);
+    canvas.pls().ptex(x1 + 0.02 * n, 0.5 * (y0 + y1), 1.0, 0.0, 0.0, series_names[k].c_str());
   }
   return canvas.Finish();
 }

@@ -154,6 +154,11 @@ struct CameraReport {
   // For the plots: reprojection residuals (px) and observed corner pixels (subsampled).
   std::vector<Eigen::Vector2d> residuals;
   std::vector<Eigen::Vector2d> corner_pixels;
+  // Per frame with a board pose, in frame order: the largest reprojection RMS of its board
+  // poses (px) and whether every one of them is usable (the per-frame error plot).
+  std::vector<std::string> frame_ids;
+  std::vector<double> frame_rms_px;
+  std::vector<bool> frame_usable;
 };
 
 struct PairReport {

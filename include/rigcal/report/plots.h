@@ -47,6 +47,7 @@ struct LineSeries {
   int colour = 0;       // palette index 0..5: blue, orange, green, red, purple, grey
   int line_style = 1;   // PLplot line style: 1 solid, 2 short dashes, 3 long dashes, ...
   bool markers = true;  // a symbol at each point
+  bool lines = true;    // a line through the points (off: markers only)
 };
 
 // One panel of a line plot.
