@@ -175,8 +175,14 @@ TEST(KalibrCamchain, CheckerRejectsWhatKalibrRejects) {
 }
 
 TEST(KalibrCamchain, WrittenCamchainsPassKalibrsReader) {
-  // The quick start's stereo set, and the full render of the 4-camera surround rig.
-  for (const std::string& set : {TestImages("stereo_aprilgrid"), Rendered("surround_aprilgrid")}) {
+  // The quick start's stereo set, and the full render of the 4-camera surround rig (not
+  // under ASan, where a 4-camera calibration of 40 frames takes minutes; the same writer
+  // runs there on the stereo set).
+  std::vector<std::string> sets = {TestImages("stereo_aprilgrid")};
+#if !defined(__SANITIZE_ADDRESS__)
+  sets.push_back(Rendered("surround_aprilgrid"));
+#endif
+  for (const std::string& set : sets) {
     const std::string out = testing::MakeTempDir("kalibr_" + fs::path(set).filename().string());
     const Outcome r = Calibrate({set, "--out", out});
     ASSERT_EQ(r.status, 0) << set << r.err;

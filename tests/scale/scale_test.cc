@@ -222,58 +222,65 @@ TEST(LongSequence, TwoThousandFramesStayUnderOneGigabyte) {
   EXPECT_EQ(WEXITSTATUS(status), 0) << "1: peak RSS over 1 GB; 2: an exception; 3: not calibrated";
 }
 
+// The stereo AprilGrid set with `target_text` as its target.yaml, run through calibrate and
+// detect: both must stop with exit 2 after the sample images and write nothing. Returns the
+// dataset folder and the two error lines.
+struct WrongTargetRun {
+  std::string data, out;
+  std::vector<std::string> lines;  // calibrate's, detect's
+};
+WrongTargetRun RunWithTarget(const std::string& name, const std::string& target_text) {
+  WrongTargetRun run;
+  run.data = testing::CopyDataset("stereo_aprilgrid", name);
+  testing::WriteTextFile(run.data + "/target.yaml", target_text);
+  run.out = fs::path(run.data).parent_path().string() + "/out";
+  for (const bool detect : {false, true}) {
+    const testing::Outcome r =
+        detect ? testing::RunCommand("detect", cli::RunDetect, {run.data, "--out", run.out + "_obs"})
+               : testing::RunCalibrate({run.data, "--out", run.out});
+    EXPECT_EQ(r.status, 2) << r.err;
+    run.lines.push_back(r.ErrorLine());
+  }
+  EXPECT_FALSE(fs::exists(run.out));
+  return run;
+}
+
 // A checkerboard target on AprilGrid images: exit 2 after the sample images, naming the
 // target file, its target_type and what the images show (calibrate and detect).
 TEST(WrongTarget, FailsAfterASampleOfImages) {
-  const std::string data = testing::CopyDataset("stereo_aprilgrid", "scale_wrong_target");
-  testing::WriteTextFile(data + "/target.yaml",
-                         "target_type: 'checkerboard'\ntargetCols: 9\ntargetRows: 6\n"
-                         "rowSpacingMeters: 0.04\ncolSpacingMeters: 0.04\n");
-  const std::string out = fs::path(data).parent_path().string() + "/out";
-  for (const bool detect : {false, true}) {
-    const testing::Outcome r =
-        detect ? testing::RunCommand("detect", cli::RunDetect, {data, "--out", out + "_obs"})
-               : testing::RunCalibrate({data, "--out", out});
-    EXPECT_EQ(r.status, 2) << r.err;
-    const std::string line = r.ErrorLine();
-    EXPECT_TRUE(Contains(line, data + "/target.yaml")) << r.err;
-    EXPECT_TRUE(Contains(line, "'target_type'")) << r.err;
-    EXPECT_TRUE(Contains(line, "a 9x6 checkerboard")) << r.err;
-    EXPECT_TRUE(Contains(line, "AprilTag tag36h11 markers")) << r.err;
-    EXPECT_TRUE(Contains(line, "rigcal board")) << r.err;
+  const WrongTargetRun run = RunWithTarget(
+      "scale_wrong_target", "target_type: 'checkerboard'\ntargetCols: 9\ntargetRows: 6\n"
+                            "rowSpacingMeters: 0.04\ncolSpacingMeters: 0.04\n");
+  for (const std::string& line : run.lines) {
+    EXPECT_TRUE(Contains(line, run.data + "/target.yaml")) << line;
+    EXPECT_TRUE(Contains(line, "'target_type'")) << line;
+    EXPECT_TRUE(Contains(line, "a 9x6 checkerboard")) << line;
+    EXPECT_TRUE(Contains(line, "AprilTag tag36h11 markers")) << line;
+    EXPECT_TRUE(Contains(line, "rigcal board")) << line;
   }
-  EXPECT_FALSE(fs::exists(out));
-
   // The right target on the same images passes the probe (and calibrates).
   const std::string good = testing::CopyDataset("stereo_aprilgrid", "scale_right_target");
-  EXPECT_EQ(testing::RunCalibrate({good, "--out", out}).status, 0);
+  EXPECT_EQ(testing::RunCalibrate({good, "--out", run.out}).status, 0);
 }
 
 // Kalibr's 2-bit-border AprilGrid described with stock 1-bit tags: the probe finds the grid
 // with the other border and says which setting fixes the file; --tag-border 2 on calibrate
 // overrides the file and calibrates.
 TEST(WrongTarget, NamesTheTagBorderThatFindsTheGrid) {
-  const std::string data = testing::CopyDataset("stereo_aprilgrid", "scale_wrong_border");
-  testing::WriteTextFile(data + "/target.yaml",
-                         "target_type: 'aprilgrid'\ntagCols: 6\ntagRows: 6\ntagSize: 0.088\n"
-                         "tagSpacing: 0.3\ntagBorderBits: 1\n");
-  const std::string out = fs::path(data).parent_path().string() + "/out";
-  for (const bool detect : {false, true}) {
-    const testing::Outcome r =
-        detect ? testing::RunCommand("detect", cli::RunDetect, {data, "--out", out + "_obs"})
-               : testing::RunCalibrate({data, "--out", out});
-    EXPECT_EQ(r.status, 2) << r.err;
-    const std::string line = r.ErrorLine();
-    EXPECT_TRUE(Contains(line, data + "/target.yaml: 'tagBorderBits'")) << r.err;
+  const WrongTargetRun run = RunWithTarget(
+      "scale_wrong_border", "target_type: 'aprilgrid'\ntagCols: 6\ntagRows: 6\ntagSize: 0.088\n"
+                            "tagSpacing: 0.3\ntagBorderBits: 1\n");
+  for (const std::string& line : run.lines) {
+    EXPECT_TRUE(Contains(line, run.data + "/target.yaml: 'tagBorderBits'")) << line;
     EXPECT_TRUE(Contains(line, "describes an AprilGrid with 1-bit tag borders, but none of 8 "
-                               "sample images")) << r.err;
+                               "sample images")) << line;
     EXPECT_TRUE(Contains(line, "they show the AprilGrid with 2-bit tag borders in 8 of 8 images"))
-        << r.err;
+        << line;
     EXPECT_TRUE(Contains(line, "set tagBorderBits: 2 in the target file (or pass --tag-border 2)"))
-        << r.err;
+        << line;
   }
-  EXPECT_FALSE(fs::exists(out));
-  const testing::Outcome fixed = testing::RunCalibrate({data, "--out", out, "--tag-border", "2"});
+  const testing::Outcome fixed =
+      testing::RunCalibrate({run.data, "--out", run.out, "--tag-border", "2"});
   EXPECT_EQ(fixed.status, 0) << fixed.err;
 }
 
