@@ -244,6 +244,12 @@ CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOption
     cam.vo.message = st.vo.message;
     cam.vo.stats = st.vo.stats;
     cam.vo.skipped_images = st.vo.skipped_images;
+    cam.vo.tracked_features = st.vo.tracked_features;
+    cam.vo.localised = st.vo.localised;
+    cam.vo.keyframe = st.vo.keyframe;
+    for (size_t f = 0; f < st.vo.T_world_cam.size() && f < st.vo.localised.size(); ++f) {
+      if (st.vo.localised[f]) cam.vo.centres.push_back(st.vo.T_world_cam[f].translation);
+    }
     cam.reprojection_rms_px = st.vo.stats.reprojection_rms_px;
     cam.num_frames_used = st.vo.stats.frames_localised;
     st.report = std::move(cam);

@@ -44,8 +44,7 @@ std::string FrameErrorPlot(const CameraReport& c) {
     s.y.push_back(c.frame_rms_px[i]);
   }
   LinePanel panel;
-  panel.x_label = "frame (" + Escape(c.frame_ids.front()) + " .. " + Escape(c.frame_ids.back()) +
-                  ")";
+  panel.x_label = "frame (" + c.frame_ids.front() + " .. " + c.frame_ids.back() + ")";
   panel.y_label = "RMS (px)";
   panel.x_min = -0.5;
   panel.x_max = c.frame_rms_px.size() - 0.5;
@@ -53,6 +52,44 @@ std::string FrameErrorPlot(const CameraReport& c) {
   if (!left_out.x.empty()) panel.series.push_back(left_out);
   PlotStyle style{560, 360, "Reprojection RMS per frame " + c.name, "", ""};
   return Img(LinePlotPng({panel}, style), style.title);
+}
+
+// A visual-odometry camera: the features it tracked from frame to frame (keyframes and frames
+// it could not localise marked), and its trajectory seen from above (x right, z forward, in
+// the odometry's units). Empty without per-frame figures.
+std::string VisualOdometryPlots(const CameraReport& c) {
+  const VisualOdometryReport& vo = c.vo;
+  if (vo.tracked_features.empty()) return "";
+  LineSeries tracked{"tracked", {}, {}, 0, 1, false, true};
+  LineSeries keyframes{"keyframe", {}, {}, 2, 1, true, false};
+  LineSeries lost{"not localised", {}, {}, 3, 1, true, false};
+  for (size_t f = 0; f < vo.tracked_features.size(); ++f) {
+    const double x = static_cast<double>(f), y = vo.tracked_features[f];
+    tracked.x.push_back(x);
+    tracked.y.push_back(y);
+    if (f < vo.keyframe.size() && vo.keyframe[f]) keyframes.x.push_back(x), keyframes.y.push_back(y);
+    if (f < vo.localised.size() && !vo.localised[f]) lost.x.push_back(x), lost.y.push_back(y);
+  }
+  LinePanel tracks;
+  tracks.x_label = "frame";
+  tracks.y_label = "features";
+  tracks.series = {tracked};
+  if (!keyframes.x.empty()) tracks.series.push_back(keyframes);
+  if (!lost.x.empty()) tracks.series.push_back(lost);
+  PlotStyle tracks_style{560, 360, "Features tracked per frame " + c.name, "", ""};
+  std::string h = Img(LinePlotPng({tracks}, tracks_style), tracks_style.title);
+  if (vo.centres.size() >= 2) {
+    LineSeries path{"camera centre", {}, {}, 0, 1, true, true};
+    for (const Eigen::Vector3d& p : vo.centres) path.x.push_back(p.x()), path.y.push_back(p.z());
+    LineSeries start{"first frame", {path.x.front()}, {path.y.front()}, 2, 1, true, false};
+    LinePanel top;
+    top.x_label = "x (VO units)";
+    top.y_label = "z (VO units)";
+    top.series = {path, start};
+    PlotStyle top_style{560, 360, "Visual-odometry trajectory " + c.name + " (from above)", "", ""};
+    h += Img(LinePlotPng({top}, top_style), top_style.title);
+  }
+  return h;
 }
 
 std::string CameraSection(const CameraReport& c) {
@@ -78,7 +115,7 @@ std::string CameraSection(const CameraReport& c) {
     h += i + 1 < c.camera.params.size() ? ", " : "";
   }
   if (c.odometry == "visual") {
-    // No board: the motions come from monocular visual odometry; no corner plots.
+    // No board: the motions come from monocular visual odometry; its plots, no corner plots.
     const VoTrackStats& t = c.vo.stats;
     h += ". Sees no board: its motions come from monocular visual odometry, status " +
          Escape(c.vo.status) + ": ";
@@ -89,6 +126,8 @@ std::string CameraSection(const CameraReport& c) {
     h += "initialised on frames " + Escape(t.init_from) + "&ndash;" + Escape(t.init_to) +
          Format(" (parallax %.1f&deg;).</p>\n", t.init_parallax_deg);
     if (c.vo.status != "ok") h += "<p>" + Escape(c.vo.message) + "</p>\n";
+    const std::string plots = VisualOdometryPlots(c);
+    if (!plots.empty()) h += "<div class=\"plots\">" + plots + "</div>\n";
     return h;
   }
   h += Format(". Reprojection RMS %.3f px over %d corners in %d frames.</p>\n",

@@ -203,7 +203,7 @@ void DrawLegend(plstream& pls, const LinePanel& panel, double x0, double x1, dou
   pls.wind(0.0, 1.0, 0.0, 1.0);
   for (size_t k = 0; k < panel.series.size(); ++k) {
     const LineSeries& s = panel.series[k];
-    const double y = 1.0 - 0.045 * (k + 1);
+    const double y = 1.0 - 0.07 * (k + 1);  // one line of 1.1x characters apart
     PLFLT lx[2] = {0.0, 0.22}, ly[2] = {y, y};
     pls.col0(kPalette[((s.colour % 6) + 6) % 6]);
     pls.lsty(std::max(1, std::min(8, s.line_style)));

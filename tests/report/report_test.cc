@@ -130,13 +130,36 @@ TEST(Camchain, RecommendedExtrinsicsAsTcnCnm1) {
   EXPECT_NEAR(chain.cameras[1].T_cn_cnm1->Inverse().translation.x(), 0.110074, 1e-15);
 }
 
-TEST(Html, SelfContainedWithEveryPlot) {
-  const std::string html = HtmlReportString(MakeReport());
-  // 2 cameras x (scatter + heat map) + sigma bars + theta histogram.
+int CountPlots(const std::string& html) {
   const std::regex img("<img alt=\"[^\"]*\" src=\"data:image/png;base64,iVBORw0KGgo");
-  const auto n = std::distance(std::sregex_iterator(html.begin(), html.end(), img),
-                               std::sregex_iterator());
-  EXPECT_EQ(n, 6);
+  return static_cast<int>(std::distance(std::sregex_iterator(html.begin(), html.end(), img),
+                                        std::sregex_iterator()));
+}
+
+TEST(Html, SelfContainedWithEveryPlot) {
+  CalibrationReport report = MakeReport();
+  const std::string html = HtmlReportString(report);
+  // 2 cameras x (scatter + heat map) + sigma bars + theta histogram.
+  EXPECT_EQ(CountPlots(html), 6);
+  // The per-frame RMS plot of a camera with board poses.
+  report.cameras[0].frame_ids = {"0", "1", "2"};
+  report.cameras[0].frame_rms_px = {0.07, 0.9, 0.08};
+  report.cameras[0].frame_usable = {true, false, true};
+  const std::string with_frames = HtmlReportString(report);
+  EXPECT_EQ(CountPlots(with_frames), 7);
+  EXPECT_NE(with_frames.find("alt=\"Reprojection RMS per frame cam0\""), std::string::npos);
+  // A visual-odometry camera: features per frame and the trajectory instead of corner plots.
+  report.cameras[1].odometry = "visual";
+  report.cameras[1].vo.status = "ok";
+  report.cameras[1].vo.tracked_features = {0, 310, 295, 280};
+  report.cameras[1].vo.localised = {true, true, true, false};
+  report.cameras[1].vo.keyframe = {true, false, true, false};
+  report.cameras[1].vo.centres = {{0, 0, 0}, {0.1, 0, 0.02}, {0.2, 0.01, 0.05}};
+  const std::string with_vo = HtmlReportString(report);
+  EXPECT_EQ(CountPlots(with_vo), 7 - 2 + 2);
+  EXPECT_NE(with_vo.find("alt=\"Features tracked per frame cam1\""), std::string::npos);
+  EXPECT_NE(with_vo.find("alt=\"Visual-odometry trajectory cam1 (from above)\""),
+            std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_NE(html.find("rotate the rig about two different axes"), std::string::npos);
 }

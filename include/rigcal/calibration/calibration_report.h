@@ -104,6 +104,13 @@ struct VisualOdometryReport {
   std::string message;  // one sentence: what happened, with the figures that decided
   VoTrackStats stats;
   std::vector<std::string> skipped_images;  // "path: reason"
+  // Per frame, in frame order (the report's plots): features tracked from the previous frame,
+  // whether the frame was localised and whether it is a keyframe; and the camera centres of
+  // the localised frames in the odometry's world frame (VO units: the scale is Model C's).
+  std::vector<int> tracked_features;
+  std::vector<bool> localised;
+  std::vector<bool> keyframe;
+  std::vector<Eigen::Vector3d> centres;
 };
 
 // Whether a camera's calibrated intrinsics are determined by its views (trust gate).
