@@ -440,7 +440,7 @@ int DetectCalibrateAndWrite(RunSetup setup, const CalibrateOptions& options,
   const bool any_stereo = std::any_of(files.begin(), files.end(), [](const auto& f) {
     return f.first.rfind("stereo_", 0) == 0;
   });
-  std::printf("\nwrote %s: camchain.yaml, results.json, report.html%s\n", out_dir.c_str(),
+  std::printf("\nwrote %s: camchain.yaml, results.json, report.html, config.yaml%s\n", out_dir.c_str(),
               any_stereo ? ", stereo_*.yaml" : "");
   std::printf("time: detection %.2f s, intrinsics %.2f s, extrinsics %.2f s, report %.2f s\n",
               report.times.detection_s, report.times.intrinsics_s, report.times.extrinsics_s,
