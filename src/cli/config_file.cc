@@ -61,6 +61,7 @@ class YamlConfig : public CLI::Config {
         throw InputError(file, e.key, "has no value" + yaml::LineOf(e.key_node) +
                                           "; expected a value or a list of values");
       }
+      CheckNumbers(file, e, item);
       read_->keys.insert(e.key);
       items.push_back(std::move(item));
     }
@@ -77,6 +78,34 @@ class YamlConfig : public CLI::Config {
       for (const std::string& name : option->get_lnames()) keys.push_back(name);
     }
     return keys;
+  }
+
+  // A value of a numeric option that does not read as one is the file's error (CLI11 would
+  // report it as the flag's).
+  void CheckNumbers(const std::string& file, const yaml::MapEntry& e,
+                    const CLI::ConfigItem& item) const {
+    const CLI::Option* option = app_->get_option_no_throw("--" + e.key);
+    if (option == nullptr) return;
+    const std::string type = option->get_type_name();
+    const bool integer = type == "INT" || type == "UINT";
+    if (!integer && type != "FLOAT") return;
+    for (const std::string& v : item.inputs) {
+      size_t used = 0;
+      try {
+        if (integer) {
+          std::stoll(v, &used);
+        } else {
+          std::stod(v, &used);
+        }
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (v.empty() || used != v.size()) {
+        throw InputError(file, e.key,
+                         "is '" + v + "'" + yaml::LineOf(e.value) + "; expected " +
+                             (integer ? "an integer" : "a number"));
+      }
+    }
   }
 
   const CLI::App* app_;

@@ -108,6 +108,8 @@ TEST(Provenance, ConfigFileErrorsNameTheFileAndTheKey) {
       {"dataset: " + data + "\nmotion-pairs: sideways\n",
        config + ": 'motion-pairs': is 'sideways'; expected consecutive or large-rotation"},
       {"dataset: " + data + "\nthreads: -1\n", config + ": 'threads': is -1; must be >= 0"},
+      {"dataset: " + data + "\nthreads: two\n",
+       config + ": 'threads': is 'two' (line 2); expected an integer"},
       {"dataset: " + data + "\nmodels:\n", config + ": 'models': has no value (line 2)"},
       {"dataset: " + data + "\nodometry: {a: 1}\n", config + ": 'odometry': holds a mapping (line 2)"},
       {"- just\n- a list\n", config + ": "},
