@@ -415,8 +415,10 @@ int DetectCalibrateAndWrite(RunSetup setup, const CalibrateOptions& options,
   files.emplace_back("config.yaml",
                      ConfigYaml(report.provenance.options,
                                 "The options of this run (rigcal " + report.provenance.version +
-                                    "). Repeat it with\n  rigcal calibrate --config "
-                                    "config.yaml --out NEW_FOLDER"));
+                                    "). Repeat it, from the folder it was started "
+                                    "in (relative paths are relative to it), with\n"
+                                    "  rigcal calibrate --config OUTDIR/config.yaml --out "
+                                    "NEW_FOLDER"));
   for (const auto& f : files) names.insert(f.first);
   // An earlier run's calibration files that this run does not write (all of them on exit
   // 3: no stale calibration survives beside the diagnosis).
