@@ -223,6 +223,45 @@ struct CameraStage {
   std::vector<std::string> warnings;
 };
 
+// Each camera's state as every model reads it (pair_models.h): pointers into the report, the
+// input and the camera stages' results, which outlive the states.
+std::vector<internal::CameraState> CameraStates(const CalibrationInput& input,
+                                                const CalibrationReport& report,
+                                                const std::vector<CameraBoardPoses>& poses,
+                                                const std::vector<Eigen::MatrixXd>& intrinsics_cov,
+                                                const std::vector<VisualOdometryResult>& vo,
+                                                const std::vector<bool>& uses_vo,
+                                                const FrameSynchronization& frames) {
+  std::vector<internal::CameraState> states(input.cameras.size());
+  for (size_t i = 0; i < states.size(); ++i) {
+    states[i].index = static_cast<int>(i);
+    states[i].frames = &frames;
+    states[i].camera = &report.cameras[i].camera;
+    states[i].observations = &input.cameras[i];
+    states[i].poses = &poses[i];
+    states[i].intrinsics_cov = intrinsics_cov[i];
+    states[i].intrinsics_given = report.cameras[i].intrinsics_given;
+    states[i].vo = uses_vo[i] ? &vo[i] : nullptr;
+  }
+  return states;
+}
+
+// What the report shows of a camera's visual odometry.
+VisualOdometryReport ReportOf(const VisualOdometryResult& vo) {
+  VisualOdometryReport r;
+  r.status = VoStatusName(vo.status);
+  r.message = vo.message;
+  r.stats = vo.stats;
+  r.skipped_images = vo.skipped_images;
+  r.tracked_features = vo.tracked_features;
+  r.localised = vo.localised;
+  r.keyframe = vo.keyframe;
+  for (size_t f = 0; f < vo.T_world_cam.size() && f < vo.localised.size(); ++f) {
+    if (vo.localised[f]) r.centres.push_back(vo.T_world_cam[f].translation);
+  }
+  return r;
+}
+
 CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOptions& options,
                             int i, bool uses_vo) {
   CameraStage st;
@@ -240,16 +279,7 @@ CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOption
     const CalibrationInput::CameraImages& images = input.images[i];
     st.vo = RunMonocularOdometry(cam.camera, images.frame_ids, images.paths,
                                  options.visual_odometry_options);
-    cam.vo.status = VoStatusName(st.vo.status);
-    cam.vo.message = st.vo.message;
-    cam.vo.stats = st.vo.stats;
-    cam.vo.skipped_images = st.vo.skipped_images;
-    cam.vo.tracked_features = st.vo.tracked_features;
-    cam.vo.localised = st.vo.localised;
-    cam.vo.keyframe = st.vo.keyframe;
-    for (size_t f = 0; f < st.vo.T_world_cam.size() && f < st.vo.localised.size(); ++f) {
-      if (st.vo.localised[f]) cam.vo.centres.push_back(st.vo.T_world_cam[f].translation);
-    }
+    cam.vo = ReportOf(st.vo);
     cam.reprojection_rms_px = st.vo.stats.reprojection_rms_px;
     cam.num_frames_used = st.vo.stats.frames_localised;
     st.report = std::move(cam);
@@ -413,17 +443,8 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
 
   const Clock::time_point t_extrinsics = Clock::now();
   const FrameSynchronization frames = SynchronizeFrames(input.cameras);
-  std::vector<internal::CameraState> camera_states(n);
-  for (int i = 0; i < n; ++i) {
-    camera_states[i].index = i;
-    camera_states[i].frames = &frames;
-    camera_states[i].camera = &report.cameras[i].camera;
-    camera_states[i].observations = &input.cameras[i];
-    camera_states[i].poses = &poses[i];
-    camera_states[i].intrinsics_cov = intrinsics_cov[i];
-    camera_states[i].intrinsics_given = report.cameras[i].intrinsics_given;
-    camera_states[i].vo = uses_vo[i] ? &vo[i] : nullptr;
-  }
+  const std::vector<internal::CameraState> camera_states =
+      CameraStates(input, report, poses, intrinsics_cov, vo, uses_vo, frames);
   // The pairs of the camera graph: consecutive ones, and with three or more cameras every
   // pair that sees a common board. Pairs in parallel (and, inside a pair, its models).
   Eigen::MatrixXi any_board, common_board;
