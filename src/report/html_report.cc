@@ -44,14 +44,17 @@ std::string FrameErrorPlot(const CameraReport& c) {
     s.y.push_back(c.frame_rms_px[i]);
   }
   LinePanel panel;
-  panel.x_label = "frame (" + c.frame_ids.front() + " .. " + c.frame_ids.back() + ")";
+  // Frame ids come from file names (any bytes, PLplot escapes): in the HTML caption, not the PNG.
+  panel.x_label = "frame (index in frame order)";
   panel.y_label = "RMS (px)";
   panel.x_min = -0.5;
   panel.x_max = c.frame_rms_px.size() - 0.5;
   if (!used.x.empty()) panel.series.push_back(used);
   if (!left_out.x.empty()) panel.series.push_back(left_out);
   PlotStyle style{560, 360, "Reprojection RMS per frame " + c.name, "", ""};
-  return Img(LinePlotPng({panel}, style), style.title);
+  return "<figure>" + Img(LinePlotPng({panel}, style), style.title) + "<figcaption>frames " +
+         Escape(c.frame_ids.front()) + " .. " + Escape(c.frame_ids.back()) +
+         "</figcaption></figure>";
 }
 
 // A visual-odometry camera: the features it tracked from frame to frame (keyframes and frames
