@@ -231,19 +231,22 @@ std::vector<CameraObservations> ReadObservationsFolder(const std::string& dir) {
 TargetSet TargetFromObservations(const std::vector<CameraObservations>& cameras,
                                  const std::string& dir) {
   namespace fs = std::filesystem;
+  // The first row of a corner: its point, and where it was (camera index, frame id), named
+  // only in the error, so no text is built per row.
   struct Seen {
     Eigen::Vector3d point;
-    std::string where;  // "cam0.csv, frame 17"
+    size_t camera;
+    const std::string* frame_id;
   };
   std::map<int, std::map<int, Seen>> boards;  // board id -> corner id -> first row
   for (size_t c = 0; c < cameras.size(); ++c) {
     const std::string file = "cam" + std::to_string(c) + ".csv";
     for (const FrameObservations& f : cameras[c].frames) {
       for (const BoardObservation& b : f.result.boards) {
+        std::map<int, Seen>& corners = boards[b.board_id];
         for (const CornerObservation& corner : b.corners) {
-          const std::string where = file + ", frame " + f.frame_id;
           const auto [it, inserted] =
-              boards[b.board_id].try_emplace(corner.corner_id, Seen{corner.point_in_board, where});
+              corners.try_emplace(corner.corner_id, Seen{corner.point_in_board, c, &f.frame_id});
           if (inserted || (it->second.point - corner.point_in_board).norm() <= 1e-6) continue;
           const auto xyz = [](const Eigen::Vector3d& p) {
             char buf[96];
@@ -254,7 +257,8 @@ TargetSet TargetFromObservations(const std::vector<CameraObservations>& cameras,
                            "frame " + f.frame_id + ", board " + std::to_string(b.board_id) +
                                ", corner " + std::to_string(corner.corner_id) + " is at " +
                                xyz(corner.point_in_board) + " m but at " + xyz(it->second.point) +
-                               " m in " + it->second.where +
+                               " m in cam" + std::to_string(it->second.camera) + ".csv, frame " +
+                               *it->second.frame_id +
                                "; without a target file every row of a corner must give the "
                                "same board coordinates (or pass --target)");
         }
