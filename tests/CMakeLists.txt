@@ -25,6 +25,15 @@ foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap
             --out ${RIGCAL_RENDERED_DIR}/${set} --force)
   set_tests_properties(render/full_${set} PROPERTIES FIXTURES_SETUP rendered_${set})
 endforeach()
+# Renders of boards people own (issue 20), scenes kept with the calibration tests: ChArUco
+# and circle-grid stereo sets, a 3-camera symmetric circle-grid rig.
+foreach(scene stereo_charuco stereo_acircles trinocular_circles)
+  add_test(NAME render/${scene}
+    COMMAND ${RIGCAL_RENDER_COMMAND} render
+            ${PROJECT_SOURCE_DIR}/tests/calibration/scenes/${scene}.yaml
+            --out ${RIGCAL_RENDERED_DIR}/${scene} --force)
+  set_tests_properties(render/${scene} PROPERTIES FIXTURES_SETUP rendered_${scene})
+endforeach()
 
 add_subdirectory(layering)
 add_subdirectory(util)

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
+#include "rigcal/board/aruco_dictionary.h"
 #include "rigcal/util/error.h"
 
 namespace rigcal {
@@ -51,6 +53,10 @@ const char* BoardTypeName(BoardType type) {
       return "aprilgrid";
     case BoardType::kCheckerboard:
       return "checkerboard";
+    case BoardType::kCharuco:
+      return "charuco";
+    case BoardType::kCircleGrid:
+      return "circlegrid";
     case BoardType::kPointSet:
       return "point set";
   }
@@ -88,6 +94,63 @@ void CheckerboardParams::Check() const {
   CheckCount(cols, "targetCols", "inner corners along a row", kMaxCheckerboardCorners);
   CheckPositive(row_spacing, "rowSpacingMeters", "distance between corner rows in metres");
   CheckPositive(col_spacing, "colSpacingMeters", "distance between corner columns in metres");
+}
+
+void CharucoParams::Check() const {
+  for (const auto& [value, field, what] :
+       {std::tuple<int, const char*, const char*>{squares_x, "squaresX", "squares along a row"},
+        {squares_y, "squaresY", "squares along a column"}}) {
+    if (value < 3 || value > kMaxCheckerboardCorners) {
+      throw InputError("", field,
+                       "is " + std::to_string(value) + "; expected an integer from 3 to " +
+                           std::to_string(kMaxCheckerboardCorners) + " (" + what + ")");
+    }
+  }
+  CheckPositive(square_length, "squareLength", "edge of a chessboard square in metres");
+  CheckPositive(marker_length, "markerLength", "edge of a marker's black square in metres");
+  if (marker_length >= square_length) {
+    throw InputError("", "markerLength",
+                     "is " + Str(marker_length) + " m, not smaller than squareLength " +
+                         Str(square_length) + " m; a marker sits inside a white square");
+  }
+  if (FindArucoDictionary(dictionary) == nullptr) {
+    throw InputError("", "dictionary",
+                     "is '" + dictionary + "'; expected one of " + ArucoDictionaryNames());
+  }
+  if (marker_id_offset < 0) {
+    throw InputError("", "markerIdOffset",
+                     "is " + std::to_string(marker_id_offset) + "; expected a marker id >= 0");
+  }
+  const long long last = static_cast<long long>(marker_id_offset) + NumMarkers() - 1;
+  const int size = ArucoDictionarySize(dictionary);
+  if (last >= size) {
+    throw InputError("", "dictionary",
+                     dictionary + " has " + std::to_string(size) + " markers, but the " +
+                         std::to_string(squares_x) + "x" + std::to_string(squares_y) +
+                         " board with markerIdOffset " + std::to_string(marker_id_offset) +
+                         " needs ids up to " + std::to_string(last) +
+                         "; choose a larger dictionary");
+  }
+}
+
+double CircleGridParams::NearestDistance() const {
+  return asymmetric ? spacing * std::sqrt(2.0) : spacing;
+}
+
+double CircleGridParams::Diameter() const {
+  return diameter > 0.0 ? diameter : 0.5 * NearestDistance();
+}
+
+void CircleGridParams::Check() const {
+  CheckCount(rows, "targetRows", "circle rows", kMaxCheckerboardCorners);
+  CheckCount(cols, "targetCols", "circles per row", kMaxCheckerboardCorners);
+  CheckPositive(spacing, "spacingMeters", "distance between circles in metres");
+  if (!std::isfinite(diameter) || diameter >= NearestDistance()) {
+    throw InputError("", "circleDiameterMeters",
+                     "is " + Str(diameter) + " m; neighbouring circles are " +
+                         Str(NearestDistance()) + " m apart, so a diameter must be smaller " +
+                         "(or leave the key out for half that distance)");
+  }
 }
 
 Board MakeAprilGrid(const AprilGridParams& params, int board_id) {
@@ -129,6 +192,41 @@ Board MakeCheckerboard(const CheckerboardParams& params, int board_id) {
   return board;
 }
 
+Board MakeCharucoBoard(const CharucoParams& params, int board_id) {
+  params.Check();
+  CheckBoardId(board_id);
+  Board board;
+  board.type_ = BoardType::kCharuco;
+  board.id_ = board_id;
+  board.charuco_ = params;
+  const double L = params.square_length;
+  // OpenCV numbers the inner corners row by row from the top-left (its board frame has y
+  // down); rigcal's y runs up, so row k from the top sits at y = (squares_y - 1 - k) L.
+  for (int k = 0; k + 1 < params.squares_y; ++k) {
+    for (int x = 0; x + 1 < params.squares_x; ++x) {
+      board.corners_[k * (params.squares_x - 1) + x] =
+          Eigen::Vector3d((x + 1) * L, (params.squares_y - 1 - k) * L, 0.0);
+    }
+  }
+  return board;
+}
+
+Board MakeCircleGrid(const CircleGridParams& params, int board_id) {
+  params.Check();
+  CheckBoardId(board_id);
+  Board board;
+  board.type_ = BoardType::kCircleGrid;
+  board.id_ = board_id;
+  board.circlegrid_ = params;
+  for (int row = 0; row < params.rows; ++row) {
+    for (int col = 0; col < params.cols; ++col) {
+      const double x = params.asymmetric ? (2 * col + row % 2) * params.spacing : col * params.spacing;
+      board.corners_[row * params.cols + col] = Eigen::Vector3d(x, row * params.spacing, 0.0);
+    }
+  }
+  return board;
+}
+
 const AprilGridParams& Board::aprilgrid() const {
   RIGCAL_CHECK(IsAprilGrid()) << "board " << id_ << " is a " << BoardTypeName(type_);
   return aprilgrid_;
@@ -137,6 +235,56 @@ const AprilGridParams& Board::aprilgrid() const {
 const CheckerboardParams& Board::checkerboard() const {
   RIGCAL_CHECK(IsCheckerboard()) << "board " << id_ << " is a " << BoardTypeName(type_);
   return checkerboard_;
+}
+
+const CharucoParams& Board::charuco() const {
+  RIGCAL_CHECK(IsCharuco()) << "board " << id_ << " is a " << BoardTypeName(type_);
+  return charuco_;
+}
+
+const CircleGridParams& Board::circlegrid() const {
+  RIGCAL_CHECK(IsCircleGrid()) << "board " << id_ << " is a " << BoardTypeName(type_);
+  return circlegrid_;
+}
+
+int Board::CharucoMarkerAt(int col, int row) const {
+  const CharucoParams& p = charuco();
+  RIGCAL_CHECK(col >= 0 && col < p.squares_x && row >= 0 && row < p.squares_y)
+      << "square (" << col << ", " << row << ") is outside the ChArUco board";
+  // OpenCV 4.6: rows counted from the top, the top-left square black, the white squares
+  // numbered row by row from the top, left to right.
+  const int top = p.squares_y - 1 - row;
+  if (col % 2 == top % 2) return -1;  // black square
+  int index = 0;
+  for (int t = 0; t < top; ++t) index += (p.squares_x + (t % 2 == 0 ? 0 : 1)) / 2;
+  index += (col + (top % 2 == 0 ? 0 : 1)) / 2;
+  return p.marker_id_offset + index;
+}
+
+bool Board::CharucoMarkerSquare(int marker_id, int* col, int* row) const {
+  const CharucoParams& p = charuco();
+  int index = marker_id - p.marker_id_offset;
+  if (index < 0 || index >= p.NumMarkers()) return false;
+  for (int top = 0; top < p.squares_y; ++top) {
+    for (int x = top % 2 == 0 ? 1 : 0; x < p.squares_x; x += 2) {
+      if (index-- == 0) {
+        *col = x;
+        *row = p.squares_y - 1 - top;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::array<Eigen::Vector3d, 4> Board::CharucoMarkerCorners(int marker_id) const {
+  int col = 0, row = 0;
+  RIGCAL_CHECK(CharucoMarkerSquare(marker_id, &col, &row))
+      << "marker " << marker_id << " is not on board " << id_;
+  const double L = charuco_.square_length, m = charuco_.marker_length;
+  const double x0 = col * L + 0.5 * (L - m), y1 = row * L + 0.5 * (L + m);
+  return {Eigen::Vector3d(x0, y1, 0.0), Eigen::Vector3d(x0 + m, y1, 0.0),
+          Eigen::Vector3d(x0 + m, y1 - m, 0.0), Eigen::Vector3d(x0, y1 - m, 0.0)};
 }
 
 const Eigen::Vector3d& Board::CornerPoint(int corner_id) const {
@@ -172,6 +320,14 @@ Eigen::Vector2d Board::Size() const {
     Eigen::Vector2d size = Eigen::Vector2d::Zero();
     for (const auto& [id, p] : corners_) size = size.cwiseMax(p.head<2>());
     return size;
+  }
+  if (IsCharuco()) {
+    return Eigen::Vector2d(charuco_.squares_x, charuco_.squares_y) * charuco_.square_length;
+  }
+  if (IsCircleGrid()) {
+    Eigen::Vector2d size = Eigen::Vector2d::Zero();
+    for (const auto& [id, p] : corners_) size = size.cwiseMax(p.head<2>());
+    return size + Eigen::Vector2d::Constant(0.5 * circlegrid_.Diameter());
   }
   if (IsCheckerboard()) {
     return Eigen::Vector2d((checkerboard_.cols - 1) * checkerboard_.col_spacing,
@@ -218,13 +374,13 @@ int Board::TagIdOfCorner(int corner_id) const {
   return corner_id / 4;
 }
 
-int Board::Rows() const { return checkerboard().rows; }
-int Board::Cols() const { return checkerboard().cols; }
+int Board::Rows() const { return IsCircleGrid() ? circlegrid_.rows : checkerboard().rows; }
+int Board::Cols() const { return IsCircleGrid() ? circlegrid_.cols : checkerboard().cols; }
 
 int Board::CheckerboardCornerId(int row, int col) const {
   RIGCAL_CHECK(row >= 0 && row < Rows() && col >= 0 && col < Cols())
       << "corner (" << row << ", " << col << ") outside the " << Rows() << "x" << Cols()
-      << " checkerboard";
+      << " grid";
   return row * Cols() + col;
 }
 
@@ -236,6 +392,17 @@ std::string Board::Description() const {
         << " tags (tagRows x tagCols), tagSize " << aprilgrid_.tag_size << " m, tagSpacing "
         << aprilgrid_.tag_spacing << ", tag ids " << FirstTagId() << ".." << LastTagId()
         << (aprilgrid_.tag_border_bits == 1 ? ", 1-bit tag border" : "");
+  } else if (IsCharuco()) {
+    out << "charuco " << charuco_.squares_x << "x" << charuco_.squares_y
+        << " squares (squaresX x squaresY), squareLength " << charuco_.square_length
+        << " m, markerLength " << charuco_.marker_length << " m, " << charuco_.dictionary
+        << ", marker ids " << charuco_.marker_id_offset << ".."
+        << charuco_.marker_id_offset + charuco_.NumMarkers() - 1;
+  } else if (IsCircleGrid()) {
+    out << (circlegrid_.asymmetric ? "asymmetric" : "symmetric") << " circlegrid "
+        << circlegrid_.rows << "x" << circlegrid_.cols
+        << " circles (targetRows x targetCols), spacing " << circlegrid_.spacing
+        << " m, diameter " << circlegrid_.Diameter() << " m";
   } else if (IsPointSet()) {
     const Eigen::Vector2d size = Size();
     out << "point set of " << NumCorners() << " corners (board coordinates from the observation "
@@ -259,6 +426,20 @@ TargetSet::TargetSet(std::vector<Board> boards) : boards_(std::move(boards)) {
                          "board id " + std::to_string(boards_[i].id()) +
                              " is already used by targets[" + std::to_string(j) +
                              "]; give every board a different id");
+      }
+      if (boards_[i].IsCharuco() && boards_[j].IsCharuco() &&
+          boards_[i].charuco().dictionary == boards_[j].charuco().dictionary) {
+        const CharucoParams& a = boards_[i].charuco();
+        const CharucoParams& b = boards_[j].charuco();
+        if (a.marker_id_offset < b.marker_id_offset + b.NumMarkers() &&
+            b.marker_id_offset < a.marker_id_offset + a.NumMarkers()) {
+          throw InputError("", field(i, "markerIdOffset"),
+                           "marker ids " + std::to_string(a.marker_id_offset) + ".." +
+                               std::to_string(a.marker_id_offset + a.NumMarkers() - 1) +
+                               " overlap those of targets[" + std::to_string(j) +
+                               "] in the same dictionary " + a.dictionary +
+                               "; choose markerIdOffset so that the ranges are disjoint");
+        }
       }
       if (boards_[i].IsAprilGrid() && boards_[j].IsAprilGrid() &&
           boards_[i].FirstTagId() <= boards_[j].LastTagId() &&

@@ -1,10 +1,13 @@
-# Board detection (AprilGrids, checkerboards) in images and datasets. Runs
-# apriltag's quad detector (board only reads its code table); sees OpenCV.
+# Board detection (AprilGrids, checkerboards, ChArUco boards, circle grids) in images and
+# datasets. Runs apriltag's quad detector (board only reads its code table) and OpenCV's
+# ArUco marker and circle-grid finders; sees OpenCV.
 rigcal_add_library(detection
   SRCS
     aprilgrid_detector.cc
     board_detector.cc
+    charuco_detector.cc
     checkerboard_detector.cc
+    circlegrid_detector.cc
     dataset_detection.cc
     detection_drawing.cc
     corner_refinement.cc

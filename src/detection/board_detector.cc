@@ -139,6 +139,8 @@ bool ImageHeaderSize(const std::vector<uchar>& b, long long* width, long long* h
 void DetectorOptions::Check() const {
   aprilgrid.Check();
   checkerboard.Check();
+  charuco.Check();
+  circlegrid.Check();
   if (!(max_image_pixels > 0)) {
     throw InputError("", "max_image_pixels",
                      "is " + std::to_string(max_image_pixels) + "; must be > 0");
@@ -219,14 +221,18 @@ bool DecodeGrayImage(const std::vector<uchar>& bytes, cv::Mat* gray, std::string
 BoardDetector::BoardDetector(const TargetSet& targets, const DetectorOptions& options) {
   options.Check();
   RIGCAL_CHECK(!targets.empty()) << "BoardDetector needs at least one board";
-  bool april = false, checker = false;
+  bool april = false, checker = false, charuco = false, circles = false;
   for (const Board& b : targets.boards()) {
     april = april || b.IsAprilGrid();
     checker = checker || b.IsCheckerboard();
+    charuco = charuco || b.IsCharuco();
+    circles = circles || b.IsCircleGrid();
   }
   max_image_pixels_ = options.max_image_pixels;
   if (april) aprilgrid_ = std::make_unique<AprilGridDetector>(targets, options.aprilgrid);
   if (checker) checkerboard_ = std::make_unique<CheckerboardDetector>(targets, options.checkerboard);
+  if (charuco) charuco_ = std::make_unique<CharucoDetector>(targets, options.charuco);
+  if (circles) circlegrid_ = std::make_unique<CircleGridDetector>(targets, options.circlegrid);
 }
 
 BoardDetector::~BoardDetector() = default;
@@ -239,13 +245,17 @@ DetectionResult BoardDetector::Detect(const cv::Mat& image) {
   RIGCAL_CHECK(gray.type() == CV_8UC1) << "BoardDetector needs an 8-bit grey or BGR image";
   DetectionResult result;
   if (aprilgrid_) result = aprilgrid_->Detect(gray);
-  if (checkerboard_) {
-    DetectionResult c = checkerboard_->Detect(gray);
-    for (auto& b : c.boards) result.boards.push_back(std::move(b));
-    for (auto& w : c.warnings) result.warnings.push_back(std::move(w));
-    std::sort(result.boards.begin(), result.boards.end(),
-              [](const BoardObservation& a, const BoardObservation& b) { return a.board_id < b.board_id; });
-  }
+  auto merge = [&result](DetectionResult more) {
+    for (auto& b : more.boards) result.boards.push_back(std::move(b));
+    for (auto& w : more.warnings) result.warnings.push_back(std::move(w));
+    result.num_tags += more.num_tags;
+    result.num_tags_rejected += more.num_tags_rejected;
+  };
+  if (checkerboard_) merge(checkerboard_->Detect(gray));
+  if (charuco_) merge(charuco_->Detect(gray));
+  if (circlegrid_) merge(circlegrid_->Detect(gray));
+  std::sort(result.boards.begin(), result.boards.end(),
+            [](const BoardObservation& a, const BoardObservation& b) { return a.board_id < b.board_id; });
   result.status = result.boards.empty() ? DetectionStatus::kNoBoard : DetectionStatus::kOk;
   return result;
 }

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "rigcal/detection/circlegrid_detector.h"
 #include "rigcal/detection/corner_refinement.h"
 #include "rigcal/data/dataset.h"
 #include "rigcal/util/error.h"
@@ -143,7 +144,7 @@ void CheckerboardDetectorOptions::Check() const {
 }
 
 bool CheckerboardOrientationAmbiguous(const Board& board) {
-  return board.IsCheckerboard() && (board.Rows() + board.Cols()) % 2 == 0;
+  return GridOrientationSymmetry(board) > 1;
 }
 
 CheckerboardDetector::CheckerboardDetector(const TargetSet& targets,
@@ -557,7 +558,7 @@ std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& target
   const int num_cams = static_cast<int>(cameras->size());
   for (const Board& board : targets.boards()) {
     if (!CheckerboardOrientationAmbiguous(board)) continue;
-    const int m = board.Rows() == board.Cols() ? 4 : 2;  // symmetry order
+    const int m = GridOrientationSymmetry(board);  // symmetry order
     const double step = 2 * M_PI / m;
     OrientationGraph g = CollectOrientationNodes(board, cameras);
     if (g.nodes.empty()) continue;
@@ -577,7 +578,8 @@ std::vector<std::string> ResolveCheckerboardOrientations(const TargetSet& target
     const int dropped = DropInconsistentFrames(delta, num_cams, step, &g);
     RemoveEmptiedObservations(cameras);
     std::ostringstream s;
-    s << "checkerboard " << board.id() << " is orientation-ambiguous (rows + cols even): " << reordered
+    s << BoardTypeName(board.type()) << " " << board.id() << " is orientation-ambiguous ("
+      << (board.IsCheckerboard() ? "rows + cols even" : "symmetric grid") << "): " << reordered
       << " view(s) re-ordered to agree with the camera's neighbouring frames and with the other cameras, "
       << dropped << " frame(s) dropped because the cameras could not be reconciled";
     if (breaks > 0) {

@@ -41,6 +41,8 @@ struct WindowShape {
   Eigen::Matrix2d to_ab = Eigen::Matrix2d::Identity();  // (p - centre) -> (a, b)
   double half_extent = 0.0;  // bounding half-size, pixels
   double half_width = 0.0;   // smaller half-width, pixels
+  // Parallelogram only, when in (0, 1): keep the cross |a| <= cross or |b| <= cross.
+  double cross = 0.0;
 };
 
 // Pixels of the window around `centre` (clipped to the image); false when
@@ -82,10 +84,21 @@ bool CollectWindow(const cv::Mat& gray, const Eigen::Vector2d& centre, const Win
     const int x0 = std::max(fx0, static_cast<int>(std::ceil(centre.x() + lo)));
     const int x1 = std::min(fx1, static_cast<int>(std::floor(centre.x() + hi)));
     if (x1 < x0) continue;
-    total += x1 - x0 + 1;
+    const bool cross = shape.parallelogram && shape.cross > 0.0 && shape.cross < 1.0;
+    auto in_cross = [&](int x) {
+      const double ddx = x - centre.x();
+      return std::abs(m00 * ddx + m01 * ddy) <= shape.cross ||
+             std::abs(m10 * ddx + m11 * ddy) <= shape.cross;
+    };
+    if (!cross) {
+      total += x1 - x0 + 1;
+    } else {
+      for (int x = x0; x <= x1; ++x) total += in_cross(x);
+    }
     if (y < 0 || y >= gray.rows) continue;
     const uint8_t* row = gray.ptr<uint8_t>(y);
     for (int x = std::max(x0, 0); x <= std::min(x1, gray.cols - 1); ++x) {
+      if (cross && !in_cross(x)) continue;
       window->dx.push_back(static_cast<float>(x - centre.x()));
       window->dy.push_back(static_cast<float>(ddy));
       window->value.push_back(row[x]);
@@ -352,6 +365,9 @@ void CornerRefinementOptions::Check() const {
   if (!(max_relative_residual > 0.0 && max_relative_residual <= 1.0))
     fail("max_relative_residual", max_relative_residual, "in (0, 1]");
   if (!(recenter_threshold_px >= 0.0)) fail("recenter_threshold_px", recenter_threshold_px, ">= 0");
+  if (!(cross_half_width >= 0.0 && cross_half_width <= 0.5)) {
+    fail("cross_half_width", cross_half_width, "in [0, 0.5]");
+  }
 }
 
 CornerRefinementResult RefineCorner(const cv::Mat& gray, const Eigen::Vector2d& initial,
@@ -398,6 +414,9 @@ CornerRefinementResult RefineCorner(const cv::Mat& gray, const Eigen::Vector2d& 
     // Smaller distance from the centre to a side of the parallelogram.
     const double area = std::abs(axes.determinant());
     shape.half_width = std::min(area / a1.norm(), area / a2.norm());
+    if (options.cross_half_width > 0.0) {
+      shape.cross = options.cross_half_width * edge_dir1.norm() / a1.norm();
+    }
   }
   const double max_shift = options.max_shift_fraction * std::max(shape.half_width, 0.75);
   Eigen::Vector2d centre = initial;

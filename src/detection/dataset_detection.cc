@@ -159,14 +159,17 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
   for (int k = 0; k < wanted; ++k) {
     paths.push_back(all[static_cast<size_t>((static_cast<long long>(k) * all.size()) / wanted)]);
   }
-  // AprilGrids through the detector (without the target's checkerboards: their full corner
-  // search is the slow part this probe avoids), checkerboards through the quick search below.
-  std::vector<Board> aprilgrids;
+  // AprilGrids, ChArUco boards and circle grids through the detector (without the target's
+  // checkerboards: their full corner search is the slow part this probe avoids),
+  // checkerboards through the quick search below.
+  std::vector<Board> aprilgrids, others;
   std::vector<cv::Size> checkerboards;
   for (const Board& b : targets.boards()) {
     if (b.IsAprilGrid()) aprilgrids.push_back(b);
+    if (b.IsCharuco() || b.IsCircleGrid()) others.push_back(b);
     if (b.IsCheckerboard()) checkerboards.emplace_back(b.Cols(), b.Rows());
   }
+  const TargetSet other_targets = others.empty() ? TargetSet() : TargetSet(others);
   const bool has_aprilgrid = !aprilgrids.empty();
   const TargetSet aprilgrid_targets = has_aprilgrid ? TargetSet(aprilgrids) : TargetSet();
   // The same AprilGrids with the other tag border (1 bit: stock AprilTag; 2: Kalibr), the
@@ -195,6 +198,9 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
     o.readable = true;
     if (has_aprilgrid) {
       o.target = !BoardDetector(aprilgrid_targets, options).Detect(gray).boards.empty();
+    }
+    if (!o.target && !others.empty()) {
+      o.target = !BoardDetector(other_targets, options).Detect(gray).boards.empty();
     }
     for (const cv::Size& size : checkerboards) {
       // The classic search behind its quick pre-check: ~0.2 s on an image without the
@@ -250,6 +256,11 @@ void ThrowIfWrongTarget(const TargetProbe& probe, const TargetSet& targets,
   if (!probe.TargetMissing() || probe.seen_instead.empty()) return;
   std::string described;
   for (const Board& b : targets.boards()) {
+    if (b.IsCharuco() || b.IsCircleGrid() || b.IsPointSet()) {
+      described += std::string(described.empty() ? "" : ", ") + "a " + BoardTypeName(b.type()) +
+                   " board";
+      continue;
+    }
     if (!b.IsCheckerboard()) {
       described += (described.empty() ? "" : ", ") + std::string("an AprilGrid");
       if (probe.other_border_bits > 0) {

@@ -48,6 +48,23 @@ const std::vector<KeySpec>& CheckerboardKeys() {
   return keys;
 }
 
+const std::vector<KeySpec>& CharucoKeys() {
+  static const std::vector<KeySpec> keys = {
+      {"target_type", "", true},     {"squaresX", "", true},   {"squaresY", "", true},
+      {"squareLength", "", true},    {"markerLength", "", true}, {"dictionary", "", true},
+      {"markerIdOffset", "", false}, {"id", "", false}};
+  return keys;
+}
+
+const std::vector<KeySpec>& CircleGridKeys() {
+  static const std::vector<KeySpec> keys = {
+      {"target_type", "", true},          {"targetRows", "", true},
+      {"targetCols", "", true},           {"spacingMeters", "", true},
+      {"asymmetricGrid", "", false},      {"circleDiameterMeters", "", false},
+      {"id", "", false}};
+  return keys;
+}
+
 std::string AcceptedKeys(const std::vector<KeySpec>& keys) {
   std::vector<std::string> names;
   for (const KeySpec& key : keys) {
@@ -95,6 +112,12 @@ class TargetEntry {
   }
 
   bool Has(const std::string& name) const { return found_.count(name) > 0; }
+  bool Bool(const std::string& name) const {
+    return yaml::ReadBool(found_.at(name).value, source_, FieldOf(name));
+  }
+  std::string String(const std::string& name, const std::string& expected) const {
+    return yaml::ReadString(found_.at(name).value, source_, FieldOf(name), expected);
+  }
   // The key path as the user spelled it, e.g. "targets[1].tag_size".
   std::string FieldOf(const std::string& name) const {
     const auto it = found_.find(name);
@@ -167,6 +190,48 @@ class TargetEntry {
   std::map<std::string, MapEntry> found_;
 };
 
+constexpr const char* kTargetTypes = "'aprilgrid', 'checkerboard', 'charuco' or 'circlegrid'";
+
+Board ParseCharuco(const TargetEntry& target, int id) {
+  const char* const kCount = "an integer >= 3";
+  const char* const kPositive = "a positive number (metres)";
+  CharucoParams params;
+  params.squares_x = target.Int("squaresX", kCount);
+  params.squares_y = target.Int("squaresY", kCount);
+  params.square_length = target.Double("squareLength", kPositive);
+  params.marker_length = target.Double("markerLength", kPositive);
+  params.dictionary = target.String("dictionary", "an OpenCV dictionary name, e.g. DICT_6X6_250");
+  if (target.Has("markerIdOffset")) {
+    params.marker_id_offset = target.Int("markerIdOffset", "an integer marker id >= 0");
+  }
+  target.CheckPlausibleLength("squareLength", params.square_length);
+  target.CheckPlausibleLength("markerLength", params.marker_length);
+  try {
+    return MakeCharucoBoard(params, id);
+  } catch (const InputError& e) {
+    target.Rethrow(e);
+  }
+}
+
+Board ParseCircleGrid(const TargetEntry& target, int id) {
+  const char* const kCount = "an integer >= 2";
+  CircleGridParams params;
+  params.rows = target.Int("targetRows", kCount);
+  params.cols = target.Int("targetCols", kCount);
+  params.spacing = target.Double("spacingMeters", "a positive number (metres)");
+  if (target.Has("asymmetricGrid")) params.asymmetric = target.Bool("asymmetricGrid");
+  if (target.Has("circleDiameterMeters")) {
+    params.diameter = target.Double("circleDiameterMeters", "a positive number (metres)");
+    target.CheckPlausibleLength("circleDiameterMeters", params.diameter);
+  }
+  target.CheckPlausibleLength("spacingMeters", params.spacing);
+  try {
+    return MakeCircleGrid(params, id);
+  } catch (const InputError& e) {
+    target.Rethrow(e);
+  }
+}
+
 Board ParseTarget(const YAML::Node& node, const std::string& source, const std::string& field,
                   bool in_list) {
   const std::string prefix = field.empty() ? "" : field + ".";
@@ -178,10 +243,10 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
   }
   if (type_node == nullptr) {
     throw InputError(source, prefix + "target_type",
-                     "is missing" + LineOf(node) + "; expected 'aprilgrid' or 'checkerboard'");
+                     "is missing" + LineOf(node) + "; expected " + kTargetTypes);
   }
-  const std::string type = yaml::ReadString(*type_node, source, prefix + "target_type",
-                                                   "'aprilgrid' or 'checkerboard'");
+  const std::string type =
+      yaml::ReadString(*type_node, source, prefix + "target_type", kTargetTypes);
   TargetEntry target(node, source, prefix);
   const char* const kIdExpected = "an integer board id >= 0";
   if (type == "aprilgrid") {
@@ -227,9 +292,17 @@ Board ParseTarget(const YAML::Node& node, const std::string& source, const std::
       target.Rethrow(e);
     }
   }
+  if (type == "charuco") {
+    target.Resolve(entries, CharucoKeys(), "charuco", in_list);
+    return ParseCharuco(target, target.Has("id") ? target.Int("id", kIdExpected) : 0);
+  }
+  if (type == "circlegrid") {
+    target.Resolve(entries, CircleGridKeys(), "circlegrid", in_list);
+    return ParseCircleGrid(target, target.Has("id") ? target.Int("id", kIdExpected) : 0);
+  }
   throw InputError(source, prefix + "target_type",
-                   "is '" + type + "'" + LineOf(*type_node) +
-                       "; rigcal supports 'aprilgrid' and 'checkerboard'");
+                   "is '" + type + "'" + LineOf(*type_node) + "; rigcal supports " +
+                       kTargetTypes);
 }
 
 void WriteBoard(const Board& board, const std::string& indent, bool with_ids,
@@ -252,6 +325,23 @@ void WriteBoard(const Board& board, const std::string& indent, bool with_ids,
     if (p.tag_border_bits != 2) {
       line("tagBorderBits: " + std::to_string(p.tag_border_bits) + "   # rigcal: 1-bit tag border");
     }
+  } else if (board.IsCharuco()) {
+    const CharucoParams& p = board.charuco();
+    line("target_type: 'charuco'");
+    line("squaresX: " + std::to_string(p.squares_x));
+    line("squaresY: " + std::to_string(p.squares_y));
+    line("squareLength: " + FormatDouble(p.square_length) + "   # metres");
+    line("markerLength: " + FormatDouble(p.marker_length) + "   # metres");
+    line("dictionary: " + p.dictionary);
+    if (p.marker_id_offset != 0) line("markerIdOffset: " + std::to_string(p.marker_id_offset));
+  } else if (board.IsCircleGrid()) {
+    const CircleGridParams& p = board.circlegrid();
+    line("target_type: 'circlegrid'");
+    line("targetCols: " + std::to_string(p.cols));
+    line("targetRows: " + std::to_string(p.rows));
+    line("spacingMeters: " + FormatDouble(p.spacing));
+    line(std::string("asymmetricGrid: ") + (p.asymmetric ? "true" : "false"));
+    if (p.diameter > 0.0) line("circleDiameterMeters: " + FormatDouble(p.diameter));
   } else {
     const CheckerboardParams& p = board.checkerboard();
     line("target_type: 'checkerboard'");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rigcal/board/aruco_dictionary.h"
 #include "rigcal/board/tag36h11.h"
 #include "rigcal/util/error.h"
 
@@ -102,7 +103,65 @@ void AddCheckerboardRects(const Board& board, const BoardTextureOptions& options
   }
 }
 
+void AddCharucoRects(const Board& board, const BoardTextureOptions& options,
+                     std::vector<Rect>* rects, double* pattern_hi_x, double* pattern_hi_y) {
+  const CharucoParams& p = board.charuco();
+  const double L = p.square_length;
+  const int n = ArucoMarkerBitsPerSide(p.dictionary) + 2;  // bits across the black square
+  *pattern_hi_x = p.squares_x * L;
+  *pattern_hi_y = p.squares_y * L;
+  for (int row = 0; row < p.squares_y; ++row) {
+    for (int col = 0; col < p.squares_x; ++col) {
+      const int marker_id = board.CharucoMarkerAt(col, row);
+      if (marker_id < 0) {
+        rects->push_back({col * L, row * L, (col + 1) * L, (row + 1) * L, options.black_albedo});
+        continue;
+      }
+      const std::array<Eigen::Vector3d, 4> c = board.CharucoMarkerCorners(marker_id);
+      const double x0 = c[3].x(), y0 = c[3].y(), x1 = c[1].x(), y1 = c[1].y();
+      rects->push_back({x0, y0, x1, y1, options.black_albedo});
+      const std::vector<bool> bits = ArucoMarkerBits(p.dictionary, marker_id);
+      for (int r = 0; r < n - 2; ++r) {
+        for (int k = 0; k < n - 2; ++k) {
+          if (!bits[static_cast<size_t>(r) * (n - 2) + k]) continue;
+          const int ky = n - 2 - r;  // bit row 0 at the top: the largest y
+          rects->push_back({Lerp(x0, x1, k + 1, n), Lerp(y0, y1, ky, n), Lerp(x0, x1, k + 2, n),
+                            Lerp(y0, y1, ky + 1, n), options.white_albedo});
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
+
+void BoardTexture::IndexDiscs() {
+  disc_buckets.clear();
+  disc_buckets_x = disc_buckets_y = 0;
+  if (discs.empty()) return;
+  Eigen::Vector2d lo = discs[0].center, hi = lo;
+  double largest = 0.0;
+  for (const TextureDisc& d : discs) {
+    lo = lo.cwiseMin(d.center - Eigen::Vector2d::Constant(d.radius));
+    hi = hi.cwiseMax(d.center + Eigen::Vector2d::Constant(d.radius));
+    largest = std::max(largest, d.radius);
+  }
+  disc_bucket_origin = lo;
+  disc_bucket_size = std::max(2.0 * largest, 1e-9);
+  disc_buckets_x = static_cast<int>(std::floor((hi.x() - lo.x()) / disc_bucket_size)) + 1;
+  disc_buckets_y = static_cast<int>(std::floor((hi.y() - lo.y()) / disc_bucket_size)) + 1;
+  disc_buckets.assign(static_cast<size_t>(disc_buckets_x) * disc_buckets_y, {});
+  for (size_t k = 0; k < discs.size(); ++k) {
+    const Eigen::Vector2d r = Eigen::Vector2d::Constant(discs[k].radius);
+    const Eigen::Vector2d a = (discs[k].center - r - lo) / disc_bucket_size;
+    const Eigen::Vector2d b = (discs[k].center + r - lo) / disc_bucket_size;
+    for (int j = std::max(0, static_cast<int>(a.y())); j <= std::min(disc_buckets_y - 1, static_cast<int>(b.y())); ++j) {
+      for (int i = std::max(0, static_cast<int>(a.x())); i <= std::min(disc_buckets_x - 1, static_cast<int>(b.x())); ++i) {
+        disc_buckets[static_cast<size_t>(j) * disc_buckets_x + i].push_back(static_cast<int>(k));
+      }
+    }
+  }
+}
 
 const char* BoardFlavourName(BoardFlavour flavour) {
   return flavour == BoardFlavour::kKalibr ? "kalibr" : "apriltag";
@@ -124,7 +183,12 @@ int BoardTexture::CellY(double y) const {
 
 float BoardTexture::AlbedoAt(double x, double y) const {
   if (!Contains(x, y)) return -1.0f;
-  return albedo[static_cast<size_t>(CellY(y)) * NumCellsX() + CellX(x)];
+  float value = albedo[static_cast<size_t>(CellY(y)) * NumCellsX() + CellX(x)];
+  const Eigen::Vector2d p(x, y);
+  ForEachDiscNear(p, p, [&](const TextureDisc& d) {
+    if ((p - d.center).squaredNorm() <= d.radius * d.radius) value = d.albedo;
+  });
+  return value;
 }
 
 void BoardTextureOptions::Check() const {
@@ -143,10 +207,24 @@ BoardTexture MakeBoardTexture(const Board& board, const BoardTextureOptions& opt
   std::vector<Rect> rects;
   double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
   double margin = options.margin;
+  std::vector<TextureDisc> discs;
   if (board.IsAprilGrid()) {
     AddAprilGridRects(board, options, &rects, &lo_x, &lo_y, &hi_x, &hi_y);
     if (margin < 0) margin = 0.5 * board.aprilgrid().tag_size;
+  } else if (board.IsCharuco()) {
+    AddCharucoRects(board, options, &rects, &hi_x, &hi_y);
+    if (margin < 0) margin = 0.5 * board.charuco().square_length;
+  } else if (board.IsCircleGrid()) {
+    const double radius = 0.5 * board.circlegrid().Diameter();
+    lo_x = lo_y = -radius;
+    hi_x = board.Size().x();
+    hi_y = board.Size().y();
+    for (const auto& [id, point] : board.corners()) {
+      discs.push_back({point.head<2>(), radius, options.black_albedo});
+    }
+    if (margin < 0) margin = board.circlegrid().NearestDistance();
   } else {
+    RIGCAL_CHECK(board.IsCheckerboard()) << "a " << BoardTypeName(board.type()) << " cannot be printed";
     AddCheckerboardRects(board, options, &rects, &lo_x, &lo_y, &hi_x, &hi_y);
     if (margin < 0) {
       margin = std::max(board.checkerboard().col_spacing, board.checkerboard().row_spacing);
@@ -162,6 +240,7 @@ BoardTexture MakeBoardTexture(const Board& board, const BoardTextureOptions& opt
   }
   std::vector<double> exact_x, exact_y;
   for (const auto& [id, point] : board.corners()) {
+    if (board.IsCircleGrid()) break;  // circle centres are not cell edges
     exact_x.push_back(point.x());
     exact_y.push_back(point.y());
   }
@@ -189,6 +268,9 @@ BoardTexture MakeBoardTexture(const Board& board, const BoardTextureOptions& opt
       }
     }
   }
+  texture.discs = std::move(discs);
+  texture.disc_background = options.white_albedo;
+  texture.IndexDiscs();
   return texture;
 }
 

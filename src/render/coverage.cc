@@ -38,6 +38,69 @@ void ClipSlab(const Polygon& in, int axis, double lo, double hi, Polygon* out) {
   ClipHalfPlane(tmp, axis, hi, -1.0, out);
 }
 
+// Signed area of the triangle (0, p, q) intersected with the disc of radius r about 0.
+double TriangleDiscArea(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double r) {
+  const Eigen::Vector2d d = q - p;
+  const double a = d.squaredNorm();
+  if (!(a > 0.0)) return 0.0;
+  const double b = p.dot(d), c = p.squaredNorm() - r * r;
+  double ts[4] = {0.0, 0.0, 0.0, 1.0};
+  int n = 1;
+  const double disc = b * b - a * c;
+  if (disc > 0.0) {
+    const double root = std::sqrt(disc);
+    for (double t : {(-b - root) / a, (-b + root) / a}) {
+      if (t > 0.0 && t < 1.0) ts[n++] = t;
+    }
+  }
+  ts[n++] = 1.0;
+  double area = 0.0;
+  for (int i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector2d u = p + ts[i] * d, v = p + ts[i + 1] * d;
+    const double cross = u.x() * v.y() - u.y() * v.x();
+    if ((0.5 * (u + v)).squaredNorm() <= r * r) {
+      area += 0.5 * cross;
+    } else {
+      area += 0.5 * r * r * std::atan2(cross, u.dot(v));
+    }
+  }
+  return area;
+}
+
+}  // namespace
+
+double PolygonDiscArea(const Eigen::Vector2d* points, int num_points,
+                       const Eigen::Vector2d& center, double radius) {
+  double area = 0.0;
+  for (int i = 0; i < num_points; ++i) {
+    area += TriangleDiscArea(points[i] - center, points[(i + 1) % num_points] - center, radius);
+  }
+  return area;
+}
+
+namespace {
+
+// Adds the discs' share of the footprint: each disc replaces the disc_background
+// albedo under it by its own.
+void AddDiscs(const BoardTexture& texture, const std::array<Eigen::Vector2d, 4>& quad,
+              const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, FootprintIntegral* result) {
+  texture.ForEachDiscNear(lo, hi, [&](const TextureDisc& d) {
+    const Eigen::Vector2d r = Eigen::Vector2d::Constant(d.radius);
+    if ((lo.array() > (d.center + r).array()).any() || (hi.array() < (d.center - r).array()).any()) {
+      return;
+    }
+    double area = 0.0;
+    bool inside = true;
+    for (const Eigen::Vector2d& v : quad) inside = inside && (v - d.center).norm() <= d.radius;
+    if (inside) {
+      area = result->area;
+    } else {
+      area = std::abs(PolygonDiscArea(quad.data(), 4, d.center, d.radius));
+    }
+    result->albedo_sum += area * (static_cast<double>(d.albedo) - texture.disc_background);
+  });
+}
+
 }  // namespace
 
 double PolygonArea(const Eigen::Vector2d* points, int num_points) {
@@ -50,9 +113,11 @@ double PolygonArea(const Eigen::Vector2d* points, int num_points) {
   return 0.5 * twice;
 }
 
-FootprintIntegral IntegrateFootprint(const BoardTexture& texture,
-                                     const std::array<Eigen::Vector2d, 4>& quad, bool back_side,
-                                     int max_cells) {
+namespace {
+
+FootprintIntegral IntegrateCells(const BoardTexture& texture,
+                                 const std::array<Eigen::Vector2d, 4>& quad, bool back_side,
+                                 int max_cells) {
   FootprintIntegral result;
   double min_x = quad[0].x(), max_x = min_x, min_y = quad[0].y(), max_y = min_y;
   for (int i = 1; i < 4; ++i) {
@@ -103,6 +168,22 @@ FootprintIntegral IntegrateFootprint(const BoardTexture& texture,
       result.albedo_sum += a * albedo(ix, iy);
     }
   }
+  return result;
+}
+
+}  // namespace
+
+FootprintIntegral IntegrateFootprint(const BoardTexture& texture,
+                                     const std::array<Eigen::Vector2d, 4>& quad, bool back_side,
+                                     int max_cells) {
+  FootprintIntegral result = IntegrateCells(texture, quad, back_side, max_cells);
+  if (back_side || texture.discs.empty() || !(result.covered_area > 0.0)) return result;
+  Eigen::Vector2d lo = quad[0], hi = quad[0];
+  for (const Eigen::Vector2d& v : quad) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  AddDiscs(texture, quad, lo, hi, &result);
   return result;
 }
 

@@ -35,7 +35,14 @@ rigcal_add_test(calibration observations_test
   SRCS observations_test.cc
   DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_io)
 set_tests_properties(calibration/observations_test PROPERTIES
-  FIXTURES_REQUIRED rendered_line_mixed)
+  FIXTURES_REQUIRED "rendered_line_mixed;rendered_trinocular_circles")
+
+# ChArUco and asymmetric circle-grid stereo renders calibrate to the truth (issue 20).
+rigcal_add_test(calibration owned_boards_test
+  SRCS owned_boards_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration)
+set_tests_properties(calibration/owned_boards_test PROPERTIES
+  FIXTURES_REQUIRED "rendered_stereo_charuco;rendered_stereo_acircles")
 
 # Model C with monocular visual odometry for a camera that sees no board (issue 9).
 rigcal_add_test(calibration visual_odometry_calibrate_test

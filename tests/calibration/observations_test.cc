@@ -75,6 +75,32 @@ TEST(Observations, CalibrateWithoutTargetFileFromTheCsvBoardCoordinates) {
   }
 }
 
+// The case: a rendered 3-camera rig before a symmetric circle grid (which looks the
+// same after a half turn), detected and exported to CSV, calibrated from the CSVs alone.
+TEST(Observations, ThreeCameraCircleGridRigFromCsvWithoutTargetFile) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "detecting 90 images takes minutes under ASan";
+#endif
+  const std::string set = Rendered("trinocular_circles");
+  const std::string obs = Detect(set, "observations_trinocular_obs");
+  const std::string out = testing::MakeTempDir("observations_trinocular");
+  const Outcome r = Calibrate({"--observations", obs, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = ReadJson(out + "/results.json");
+  EXPECT_TRUE(j["target"].is_null());
+  const std::vector<Rigid3> truth = TrueRig(set);
+  ASSERT_EQ(j["rig"]["cameras"].size(), 3u);
+  for (int k = 1; k < 3; ++k) {
+    const PoseCheck c = CheckCamera(j["rig"]["cameras"][k], truth[k]);
+    std::printf("trinocular circle grid from CSV: cam%d error %.4f mm (sigma %.4f), %.5f deg "
+                "(sigma %.5f)\n", k, c.trans_mm, c.sigma_trans_mm, c.rot_deg, c.sigma_rot_deg);
+    EXPECT_LT(c.trans_mm, 0.05) << "cam" << k;  // measured 0.01x mm
+    EXPECT_LT(c.rot_deg, 0.005) << "cam" << k;
+    EXPECT_LT(c.trans_mm, 3 * c.sigma_trans_mm + 0.005) << "cam" << k;
+    EXPECT_LT(c.rot_deg, 3 * c.sigma_rot_deg + 0.0005) << "cam" << k;
+  }
+}
+
 TEST(Observations, ACornerThatMovesBetweenRowsIsAnError) {
   const std::string obs = testing::MakeTempDir("observations_moved_corner");
   const std::string header = "# image_size: 752 480\nframe,board,corner_id,u,v,x,y,z,sigma_px\n";

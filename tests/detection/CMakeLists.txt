@@ -18,6 +18,15 @@ rigcal_add_test(detection observation_io_test SRCS observation_io_test.cc DEPS r
 rigcal_add_test(detection board_detector_test SRCS board_detector_test.cc
   DEPS rigcal_detection rigcal_detection_testing)
 
+# ChArUco boards and circle grids against the truth and OpenCV's pipelines (issue 20), on
+# the renders of tests/calibration/scenes/stereo_{charuco,acircles}.yaml.
+rigcal_add_test(detection owned_boards_detector_test SRCS owned_boards_detector_test.cc
+  DEPS rigcal_detection rigcal_detection_testing rigcal_io opencv_aruco)
+target_compile_definitions(detection_owned_boards_detector_test PRIVATE
+  RIGCAL_RENDERED_DIR="${RIGCAL_RENDERED_DIR}")
+set_tests_properties(detection/owned_boards_detector_test PROPERTIES
+  FIXTURES_REQUIRED "rendered_stereo_charuco;rendered_stereo_acircles")
+
 # `rigcal detect`, called as the binary calls it.
 rigcal_add_test(detection detect_command_test SRCS detect_command_test.cc
   DEPS rigcal_cli rigcal_detection rigcal_detection_testing rigcal_io)

@@ -174,6 +174,61 @@ TEST_F(TargetYamlTest, SyntaxErrorReportsLineAndColumn) {
   ExpectError("", "", "empty");
 }
 
+// ChArUco boards (OpenCV's parameter names) and circle grids (Kalibr's circlegrid keys, as
+// Kalibr writes them, Python's False included): read, written and read back.
+TEST_F(TargetYamlTest, ReadsCharucoAndCircleGridAndRoundTrips) {
+  const TargetSet charuco = ReadTargetYaml(Write(
+      "charuco.yaml",
+      "target_type: 'charuco'\nsquaresX: 5\nsquaresY: 7\nsquareLength: 0.04\n"
+      "markerLength: 0.03\ndictionary: DICT_6X6_250\n"));
+  ASSERT_TRUE(charuco.board(0).IsCharuco());
+  EXPECT_EQ(charuco.board(0).NumCorners(), 24);
+  EXPECT_EQ(charuco.board(0).charuco().dictionary, "DICT_6X6_250");
+  const TargetSet circles = ReadTargetYaml(Write(
+      "circles.yaml",
+      "target_type: 'circlegrid'  #gridtype\ntargetCols: 6\ntargetRows: 7\n"
+      "spacingMeters: 0.02\nasymmetricGrid: False\n"));
+  ASSERT_TRUE(circles.board(0).IsCircleGrid());
+  EXPECT_FALSE(circles.board(0).circlegrid().asymmetric);
+  EXPECT_EQ(circles.board(0).NumCorners(), 42);
+  CharucoParams cp;
+  cp.marker_id_offset = 40;
+  CircleGridParams gp;
+  gp.asymmetric = true;
+  gp.diameter = 0.01;
+  const TargetSet both({MakeCharucoBoard(cp, 0), MakeCircleGrid(gp, 1)});
+  const TargetSet back = ReadTargetYaml(Write("both.yaml", TargetYamlToString(both)));
+  ASSERT_EQ(back.NumBoards(), 2);
+  EXPECT_EQ(back.board(0).charuco().marker_id_offset, 40);
+  EXPECT_EQ(back.board(0).corners(), both.board(0).corners());
+  EXPECT_TRUE(back.board(1).circlegrid().asymmetric);
+  EXPECT_EQ(back.board(1).circlegrid().diameter, 0.01);
+  EXPECT_EQ(back.board(1).corners(), both.board(1).corners());
+  for (const TargetSet* set : {&charuco, &circles}) {
+    const TargetSet again = ReadTargetYaml(Write("again.yaml", TargetYamlToString(*set)));
+    EXPECT_EQ(again.board(0).corners(), set->board(0).corners());
+  }
+}
+
+TEST_F(TargetYamlTest, RejectsBadCharucoAndCircleGrids) {
+  const std::string charuco =
+      "target_type: charuco\nsquaresX: 5\nsquaresY: 7\nsquareLength: 0.04\n";
+  ExpectError(charuco + "markerLength: 0.03\n", "dictionary", "missing");
+  ExpectError(charuco + "markerLength: 0.03\ndictionary: DICT_6x6_250\n", "dictionary",
+              "DICT_6X6_250");
+  ExpectError(charuco + "markerLength: 0.05\ndictionary: DICT_6X6_250\n", "markerLength",
+              "smaller than squareLength");
+  ExpectError(charuco + "markerLength: 30\ndictionary: DICT_6X6_250\n", "markerLength",
+              "metres");
+  ExpectError("target_type: circlegrid\ntargetCols: 6\ntargetRows: 7\nspacingMeters: 0.02\n"
+              "circleDiameterMeters: 0.025\n",
+              "circleDiameterMeters", "smaller");
+  ExpectError("target_type: circlegrid\ntargetCols: 6\ntargetRows: 7\nspacingMeters: 0.02\n"
+              "asymmetricGrid: maybe\n",
+              "asymmetricGrid", "");
+  ExpectError("target_type: circles\n", "target_type", "'circlegrid'");
+}
+
 TEST_F(TargetYamlTest, RejectsMissingKeys) {
   ExpectError("target_type: aprilgrid\ntagCols: 6\ntagRows: 6\ntagSpacing: 0.3\n", "tagSize",
               "missing");
@@ -206,7 +261,8 @@ TEST_F(TargetYamlTest, RejectsWrongTypes) {
               "tagRows", "a list");
   ExpectError("target_type: aprilgrid\ntagCols: 6\ntagRows: 6\ntagSize:\ntagSpacing: 0.3\n",
               "tagSize", "is nothing");
-  ExpectError("target_type: [aprilgrid]\n", "target_type", "'aprilgrid' or 'checkerboard'");
+  ExpectError("target_type: [aprilgrid]\n", "target_type",
+              "'aprilgrid', 'checkerboard', 'charuco' or 'circlegrid'");
   ExpectError("- target_type: aprilgrid\n", "", "expected a mapping");
 }
 
@@ -233,8 +289,8 @@ TEST_F(TargetYamlTest, RejectsBadValues) {
       "target_type: checkerboard\ntargetCols: 8\ntargetRows: 6\nrowSpacingMeters: 0.1\n"
       "colSpacingMeters: -0.1\n",
       "colSpacingMeters", "positive");
-  ExpectError("target_type: circlegrid\ntargetCols: 8\ntargetRows: 6\n", "target_type",
-              "supports 'aprilgrid' and 'checkerboard'");
+  ExpectError("target_type: radon\ntargetCols: 8\ntargetRows: 6\n", "target_type",
+              "supports 'aprilgrid', 'checkerboard', 'charuco' or 'circlegrid'");
   ExpectError(std::string(kKalibrAprilGrid) + "tagIdOffset: -3\n", "tagIdOffset", ">= 0");
   ExpectError(std::string(kKalibrAprilGrid) + "tagIdOffset: 560\n", "tagRows", "tag36h11");
 }

@@ -1,6 +1,6 @@
 # Tests of the render module.
 rigcal_add_test(render board_texture_test SRCS board_texture_test.cc
-  DEPS rigcal_render apriltag::apriltag)
+  DEPS rigcal_render apriltag::apriltag opencv_aruco opencv_core)
 rigcal_add_test(render coverage_test SRCS coverage_test.cc DEPS rigcal_render)
 rigcal_add_test(render renderer_test SRCS renderer_test.cc
   DEPS rigcal_render apriltag::apriltag)

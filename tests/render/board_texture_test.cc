@@ -1,11 +1,16 @@
 #include "rigcal/render/board_texture.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <tuple>
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 #include <gtest/gtest.h>
+#include <opencv2/aruco/charuco.hpp>
+
+#include "rigcal/board/aruco_dictionary.h"
 
 #include "rigcal/util/error.h"
 
@@ -113,6 +118,76 @@ TEST(BoardTextureTest, OptionsAreChecked) {
   BoardTextureOptions options;
   options.white_albedo = 1.5f;
   EXPECT_THROW(options.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace rigcal
+
+namespace rigcal {
+namespace {
+
+// The printed ChArUco sheet is OpenCV's drawing: sampling the texture at the pixel centres
+// of cv::aruco::CharucoBoard::draw's image (120 px per square, no margin) gives the same
+// black and white everywhere but within a pixel of an edge.
+TEST(BoardTextureTest, CharucoSheetIsOpenCvsDrawing) {
+  for (const auto& [sx, sy, dictionary] :
+       {std::tuple<int, int, const char*>{5, 4, "DICT_4X4_50"}, {5, 7, "DICT_6X6_250"}}) {
+    CharucoParams p;
+    p.squares_x = sx;
+    p.squares_y = sy;
+    p.square_length = 0.04;
+    p.marker_length = 0.032;  // 96 px at 120 px per square: bits of 16 (4x4) or 12 (6x6) px
+    p.dictionary = dictionary;
+    const Board board = MakeCharucoBoard(p);
+    const BoardTexture texture = MakeBoardTexture(board, {});
+    const int px = 120;  // per square: every edge on a pixel boundary
+    const cv::Ptr<cv::aruco::CharucoBoard> cv_board = cv::aruco::CharucoBoard::create(
+        sx, sy, 0.04f, 0.032f,
+        cv::aruco::getPredefinedDictionary(FindArucoDictionary(dictionary)->opencv_id));
+    cv::Mat drawing;
+    cv_board->draw(cv::Size(sx * px, sy * px), drawing, 0, 1);
+    ASSERT_EQ(drawing.cols, sx * px);
+    int compared = 0, differ = 0;
+    for (int v = 0; v < drawing.rows; ++v) {
+      for (int u = 0; u < drawing.cols; ++u) {
+        const double x = (u + 0.5) * 0.04 / px, y = sy * 0.04 - (v + 0.5) * 0.04 / px;
+        // Skip pixels within a pixel of an edge (OpenCV rounds the marker bits to pixels).
+        const double bit = 0.032 / (ArucoMarkerBitsPerSide(dictionary) + 2);
+        auto near_edge = [&](double t, double step, double origin) {
+          const double f = (t - origin) / step;
+          return std::abs(f - std::round(f)) * step < 0.04 / px;
+        };
+        const double inset = 0.5 * (0.04 - 0.032);
+        const double xs = std::fmod(x, 0.04), ys = std::fmod(y, 0.04);
+        if (near_edge(xs, 0.04, 0) || near_edge(ys, 0.04, 0) || near_edge(xs, bit, inset) ||
+            near_edge(ys, bit, inset)) {
+          continue;
+        }
+        ++compared;
+        const bool white_texture = texture.AlbedoAt(x, y) > 0.5f;
+        const bool white_opencv = drawing.at<uint8_t>(v, u) > 127;
+        differ += white_texture != white_opencv;
+      }
+    }
+    EXPECT_GT(compared, sx * sy * px * px / 2);
+    EXPECT_EQ(differ, 0) << sx << "x" << sy;
+  }
+}
+
+TEST(BoardTextureTest, CircleGridDiscsAreTheCircles) {
+  CircleGridParams p;
+  p.rows = 3;
+  p.cols = 4;
+  p.spacing = 0.03;
+  p.diameter = 0.014;
+  const Board board = MakeCircleGrid(p);
+  const BoardTexture texture = MakeBoardTexture(board, {});
+  ASSERT_EQ(texture.discs.size(), 12u);
+  const Eigen::Vector3d c = board.CornerPoint(5);
+  EXPECT_LT(texture.AlbedoAt(c.x() + 0.0069, c.y()), 0.5f);
+  EXPECT_GT(texture.AlbedoAt(c.x() + 0.0071, c.y()), 0.5f);
+  EXPECT_GT(texture.AlbedoAt(c.x() + 0.015, c.y() + 0.015), 0.5f);
+  EXPECT_TRUE(texture.Contains(-0.007 - 0.029, 0.0));  // one nearest distance of margin
 }
 
 }  // namespace

@@ -39,6 +39,58 @@ double NumericMeanAlbedo(const BoardTexture& t, const std::array<Eigen::Vector2d
   return sum / count;
 }
 
+// Polygon-disc intersection areas against closed forms: a square holding the disc, a
+// half plane through the centre, and a square inside the disc; and a footprint on a
+// circle grid's disc edge against numeric integration.
+TEST(CoverageTest, PolygonDiscAreaClosedForms) {
+  const double r = 0.3;
+  const Eigen::Vector2d c(0.1, -0.2);
+  const std::array<Eigen::Vector2d, 4> big = {Eigen::Vector2d(-1, -1), {1, -1}, {1, 1}, {-1, 1}};
+  EXPECT_NEAR(PolygonDiscArea(big.data(), 4, c, r), M_PI * r * r, 1e-14);
+  const std::array<Eigen::Vector2d, 4> half = {Eigen::Vector2d(0.1, -1), {1, -1}, {1, 1}, {0.1, 1}};
+  EXPECT_NEAR(PolygonDiscArea(half.data(), 4, c, r), 0.5 * M_PI * r * r, 1e-14);
+  const std::array<Eigen::Vector2d, 4> small = {Eigen::Vector2d(0.05, -0.25), {0.15, -0.25},
+                                                 {0.15, -0.15}, {0.05, -0.15}};
+  EXPECT_NEAR(PolygonDiscArea(small.data(), 4, c, r), 0.01, 1e-15);
+  // A circular segment: the strip x >= c.x + d cuts r^2 acos(d/r) - d sqrt(r^2 - d^2).
+  const double d = 0.17;
+  const std::array<Eigen::Vector2d, 4> cut = {Eigen::Vector2d(c.x() + d, -1), {1, -1}, {1, 1},
+                                               {c.x() + d, 1}};
+  EXPECT_NEAR(PolygonDiscArea(cut.data(), 4, c, r),
+              r * r * std::acos(d / r) - d * std::sqrt(r * r - d * d), 1e-14);
+  // Clockwise polygons give the negative area.
+  const std::array<Eigen::Vector2d, 4> cw = {big[3], big[2], big[1], big[0]};
+  EXPECT_NEAR(PolygonDiscArea(cw.data(), 4, c, r), -M_PI * r * r, 1e-14);
+}
+
+TEST(CoverageTest, FootprintOnADiscEdgeMatchesNumericIntegration) {
+  CircleGridParams p;
+  p.rows = 2;
+  p.cols = 2;
+  p.spacing = 0.03;
+  p.diameter = 0.012;
+  const BoardTexture texture = MakeBoardTexture(MakeCircleGrid(p), {});
+  // A rotated footprint across the edge of the disc at (0, 0).
+  const std::array<Eigen::Vector2d, 4> quad = {Eigen::Vector2d(0.0050, -0.0008), {0.0066, -0.0004},
+                                                {0.0062, 0.0012}, {0.0046, 0.0008}};
+  const FootprintIntegral f = IntegrateFootprint(texture, quad, false);
+  // Numeric: point samples on a fine grid inside the quad.
+  const int n = 800;
+  double sum = 0.0;
+  int inside = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double a = (i + 0.5) / n, b = (j + 0.5) / n;
+      const Eigen::Vector2d q = quad[0] + a * (quad[1] - quad[0]) + b * (quad[3] - quad[0]);
+      sum += texture.AlbedoAt(q.x(), q.y());
+      ++inside;
+    }
+  }
+  EXPECT_NEAR(f.MeanAlbedo(), sum / inside, 2e-3);
+  EXPECT_GT(f.MeanAlbedo(), texture.discs[0].albedo + 0.1);
+  EXPECT_LT(f.MeanAlbedo(), texture.disc_background - 0.1);
+}
+
 TEST(CoverageTest, InsideOneCell) {
   const BoardTexture t = TestTexture();
   const FootprintIntegral f = IntegrateFootprint(t, Square({1.5, 0.5}, 0.1, 0.3), false);

@@ -1,5 +1,5 @@
-// Planar calibration targets: AprilGrids and checkerboards, their corner ids
-// and the corners' 3D coordinates in the board frame.
+// Planar calibration targets: AprilGrids, checkerboards, ChArUco boards and circle
+// grids, their corner ids and the corners' 3D coordinates in the board frame.
 //
 // Board frame and ids (README, "target.yaml"; Kalibr-compatible), all lengths in
 // metres, every point has z = 0:
@@ -13,6 +13,18 @@
 //    TargetSet never collide.
 //  - Checkerboard: inner corners only; corner id = row * cols + col at
 //    (col * col_spacing, row * row_spacing).
+//  - ChArUco (OpenCV 4.6's aruco::CharucoBoard: the same corner and marker ids):
+//    squares_x x squares_y squares of edge L = square_length. OpenCV's board frame
+//    has its origin at the top-left outer corner and y down; rigcal's is mirrored
+//    to y up (origin at the bottom-left outer corner, z towards the viewer, as for
+//    every rigcal board): y = squares_y L - y_opencv. Inner corner k of OpenCV's
+//    row-major order from the top-left, k = r * (squares_x - 1) + x, sits at
+//    ((x + 1) L, (squares_y - 1 - r) L). Counting square rows from the top, the
+//    top-left square is black and squares alternate; every white square holds one
+//    marker, numbered row by row from the top, left to right, from marker_id_offset.
+//  - Circle grid (Kalibr's and OpenCV's layouts): circle id = row * cols + col, at
+//    (col * s, row * s) on a symmetric grid and at ((2 col + row % 2) * s, row * s)
+//    on an asymmetric one, s = spacing. Corners are the circles' centres.
 //
 // This module has no YAML and no OpenCV; rigcal/io/target_yaml.h reads and
 // writes target.yaml files.
@@ -29,9 +41,10 @@ namespace rigcal {
 // kPointSet: a planar board known only by its corners' coordinates, as observation CSV
 // files give them (`rigcal calibrate --observations DIR` without a target file: a
 // detector rigcal does not have). Nothing can be detected or rendered with it.
-enum class BoardType { kAprilGrid, kCheckerboard, kPointSet };
+enum class BoardType { kAprilGrid, kCheckerboard, kCharuco, kCircleGrid, kPointSet };
 
-// "aprilgrid", "checkerboard" (the target_type values of target.yaml) or "point set".
+// "aprilgrid", "checkerboard", "charuco", "circlegrid" (the target_type values of
+// target.yaml) or "point set".
 const char* BoardTypeName(BoardType type);
 
 // Number of codes of the tag36h11 family (ids 0..586), the family of every
@@ -74,6 +87,45 @@ struct CheckerboardParams {
   void Check() const;
 };
 
+// A ChArUco board as OpenCV 4.6 (contrib aruco) draws it: aruco::CharucoBoard::create(
+// squares_x, squares_y, square_length, marker_length, dictionary).
+struct CharucoParams {
+  int squares_x = 5;             // squares along a row (OpenCV squaresX), 3..kMaxCheckerboardCorners
+  int squares_y = 7;             // squares along a column (squaresY), 3..kMaxCheckerboardCorners
+  double square_length = 0.04;   // edge of a chessboard square, metres (squareLength), > 0
+  double marker_length = 0.03;   // edge of a marker's black square, metres (markerLength),
+                                 // in (0, square_length)
+  // OpenCV's predefined dictionary, e.g. "DICT_6X6_250" (rigcal/board/aruco_dictionary.h).
+  std::string dictionary = "DICT_6X6_250";
+  int marker_id_offset = 0;      // id of the first marker (rigcal extension markerIdOffset)
+
+  // Throws InputError (empty file; field = the target.yaml key) for counts below 3,
+  // non-positive lengths, a marker not smaller than its square, an unknown
+  // dictionary, or more markers than the dictionary has.
+  void Check() const;
+  // Number of markers: the white squares, floor(squares_x * squares_y / 2).
+  int NumMarkers() const { return squares_x * squares_y / 2; }
+};
+
+// A grid of dark circles on a light sheet (cv::findCirclesGrid's patterns).
+struct CircleGridParams {
+  int rows = 7;            // circle rows (Kalibr targetRows), 2..kMaxCheckerboardCorners
+  int cols = 6;            // circles per row (targetCols), 2..kMaxCheckerboardCorners
+  double spacing = 0.02;   // metres (spacingMeters): the distance between neighbouring circles of
+                           // a symmetric grid; half the distance between neighbours within a row
+                           // (= the row pitch) of an asymmetric one
+  bool asymmetric = false; // asymmetricGrid
+  // Circle diameter, metres (rigcal extension circleDiameterMeters); <= 0 means the default,
+  // half the distance to the nearest neighbour. Must leave the circles apart.
+  double diameter = 0.0;
+
+  void Check() const;  // InputError (field = the target.yaml key)
+  // The diameter in use (the default resolved).
+  double Diameter() const;
+  // Distance between the centres of nearest neighbours: s, or s * sqrt(2) (asymmetric).
+  double NearestDistance() const;
+};
+
 class Board;
 
 // Builds an AprilGrid. Throws InputError as AprilGridParams::Check(), and
@@ -83,23 +135,33 @@ Board MakeAprilGrid(const AprilGridParams& params, int board_id = 0);
 // and for a negative board_id (field "id").
 Board MakeCheckerboard(const CheckerboardParams& params, int board_id = 0);
 
+// Builds a ChArUco board / circle grid. Throws InputError as the params' Check(), and for
+// a negative board_id (field "id").
+Board MakeCharucoBoard(const CharucoParams& params, int board_id = 0);
+Board MakeCircleGrid(const CircleGridParams& params, int board_id = 0);
+
 // A point-set board (BoardType::kPointSet) from corner id -> point_in_board (metres, z = 0).
 // Throws InputError (empty file; field "x,y,z") for no corners, a non-finite point, or a
 // point off the board plane (|z| > 1e-9 m), and for a negative board_id (field "board").
 Board MakePointSetBoard(std::map<int, Eigen::Vector3d> corners, int board_id);
 
-// One planar target. Build it with MakeAprilGrid / MakeCheckerboard / MakePointSetBoard.
+// One planar target. Build it with MakeAprilGrid / MakeCheckerboard / MakeCharucoBoard /
+// MakeCircleGrid / MakePointSetBoard.
 class Board {
  public:
   BoardType type() const { return type_; }
   bool IsAprilGrid() const { return type_ == BoardType::kAprilGrid; }
   bool IsCheckerboard() const { return type_ == BoardType::kCheckerboard; }
+  bool IsCharuco() const { return type_ == BoardType::kCharuco; }
+  bool IsCircleGrid() const { return type_ == BoardType::kCircleGrid; }
   bool IsPointSet() const { return type_ == BoardType::kPointSet; }
   // Board id (distinguishes boards of a TargetSet), >= 0.
   int id() const { return id_; }
   // Parameters; RIGCAL_CHECK-fails (CheckError) when the board has the other type.
   const AprilGridParams& aprilgrid() const;
   const CheckerboardParams& checkerboard() const;
+  const CharucoParams& charuco() const;
+  const CircleGridParams& circlegrid() const;
 
   // Corner id -> point_in_board (metres, z = 0), sorted by id.
   const std::map<int, Eigen::Vector3d>& corners() const { return corners_; }
@@ -109,8 +171,10 @@ class Board {
   const Eigen::Vector3d& CornerPoint(int corner_id) const;
 
   // Extent of the pattern: x and y of the last corner (checkerboard), of the
-  // outer top-right corner of the last tag (AprilGrid), or the largest x and y
-  // of the corners (point set), metres.
+  // outer top-right corner of the last tag (AprilGrid), of the chessboard
+  // (ChArUco: squares times square_length), the largest x and y of the circles'
+  // outlines (circle grid: from -radius), or the largest x and y of the corners
+  // (point set), metres.
   Eigen::Vector2d Size() const;
 
   // --- AprilGrid only (CheckError on a checkerboard) ---
@@ -130,11 +194,22 @@ class Board {
   // Tag id of a corner id (corner_id / 4); CheckError unless HasCorner(corner_id).
   int TagIdOfCorner(int corner_id) const;
 
-  // --- Checkerboard only (CheckError on an AprilGrid) ---
-  int Rows() const;  // inner corners along a column
-  int Cols() const;  // inner corners along a row
+  // --- Checkerboard and circle grid only (CheckError on other boards) ---
+  int Rows() const;  // inner corners (circles) along a column
+  int Cols() const;  // inner corners (circles) along a row
   // row * Cols() + col (CheckError when out of range).
   int CheckerboardCornerId(int row, int col) const;
+
+  // --- ChArUco only (CheckError otherwise) ---
+  // Square (column, row) holding marker `marker_id` (with offset), row counted from the
+  // bottom (rigcal's y); false when the id is not one of this board's markers.
+  bool CharucoMarkerSquare(int marker_id, int* col, int* row) const;
+  // The marker's four corners in the board frame, in OpenCV's order: top-left,
+  // top-right, bottom-right, bottom-left of the upright board (CheckError for an id
+  // that is not on the board).
+  std::array<Eigen::Vector3d, 4> CharucoMarkerCorners(int marker_id) const;
+  // Marker id (with offset) in square (col, row), or -1 for a black square.
+  int CharucoMarkerAt(int col, int row) const;
 
   // One-line human description, e.g. "aprilgrid 6x6 tags, tagSize 0.088 m, ...".
   std::string Description() const;
@@ -142,6 +217,8 @@ class Board {
  private:
   friend Board MakeAprilGrid(const AprilGridParams& params, int board_id);
   friend Board MakeCheckerboard(const CheckerboardParams& params, int board_id);
+  friend Board MakeCharucoBoard(const CharucoParams& params, int board_id);
+  friend Board MakeCircleGrid(const CircleGridParams& params, int board_id);
   friend Board MakePointSetBoard(std::map<int, Eigen::Vector3d> corners, int board_id);
   friend class TargetSet;  // WithCopy renames a copy
   Board() = default;
@@ -150,6 +227,8 @@ class Board {
   int id_ = 0;
   AprilGridParams aprilgrid_;
   CheckerboardParams checkerboard_;
+  CharucoParams charuco_;
+  CircleGridParams circlegrid_;
   std::map<int, Eigen::Vector3d> corners_;
 };
 
@@ -157,9 +236,9 @@ class Board {
 class TargetSet {
  public:
   TargetSet() = default;
-  // Throws InputError (empty file; field "targets[i].id" or
-  // "targets[i].tagIdOffset") when two boards share an id or two AprilGrids'
-  // tag id ranges overlap.
+  // Throws InputError (empty file; field "targets[i].id", "targets[i].tagIdOffset" or
+  // "targets[i].markerIdOffset") when two boards share an id, two AprilGrids' tag id
+  // ranges overlap, or two ChArUco boards of one dictionary share marker ids.
   explicit TargetSet(std::vector<Board> boards);
 
   const std::vector<Board>& boards() const { return boards_; }

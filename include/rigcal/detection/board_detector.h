@@ -1,5 +1,5 @@
 // One entry point for all boards of a target set: reads an image file (or
-// takes an image), runs the AprilGrid and/or checkerboard detector, and
+// takes an image), runs the detector of each board type in the set, and
 // reports unreadable images as a status instead of an exception.
 #pragma once
 
@@ -11,7 +11,9 @@
 
 #include "rigcal/board/board.h"
 #include "rigcal/detection/aprilgrid_detector.h"
+#include "rigcal/detection/charuco_detector.h"
 #include "rigcal/detection/checkerboard_detector.h"
+#include "rigcal/detection/circlegrid_detector.h"
 #include "rigcal/data/observation.h"
 
 namespace rigcal {
@@ -23,8 +25,10 @@ constexpr long long kDefaultMaxImagePixels = 50000000;
 struct DetectorOptions {
   AprilGridDetectorOptions aprilgrid;
   CheckerboardDetectorOptions checkerboard;
+  CharucoDetectorOptions charuco;
+  CircleGridDetectorOptions circlegrid;
   long long max_image_pixels = kDefaultMaxImagePixels;  // > 0
-  void Check() const;  // both Check()s, and max_image_pixels > 0
+  void Check() const;  // every detector's Check(), and max_image_pixels > 0
 };
 
 // Width and height from an image file's header (PNG, JPEG, BMP, PGM/PPM, TIFF) without
@@ -66,6 +70,8 @@ class BoardDetector {
  private:
   std::unique_ptr<AprilGridDetector> aprilgrid_;
   std::unique_ptr<CheckerboardDetector> checkerboard_;
+  std::unique_ptr<CharucoDetector> charuco_;
+  std::unique_ptr<CircleGridDetector> circlegrid_;
   long long max_image_pixels_ = kDefaultMaxImagePixels;
 };
 

@@ -77,8 +77,9 @@ class CheckerboardDetector {
   CheckerboardDetectorOptions options_;
 };
 
-// True when the checkerboard looks the same rotated by 180° (rows + cols
-// even), so that single images cannot fix its corner ids.
+// True when the grid (checkerboard with rows + cols even, or a circle grid that
+// GridOrientationSymmetry says repeats under a turn) looks the same rotated, so
+// that single images cannot fix its corner ids.
 bool CheckerboardOrientationAmbiguous(const Board& board);
 
 // Makes the orderings of ambiguous checkerboard observations agree across

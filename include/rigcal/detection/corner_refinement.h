@@ -40,6 +40,12 @@ struct CornerRefinementOptions {
   // grid, whose tag border is 0.2 of the side).
   double radius_px = 4.0;   // pixels, in [1.5, 30]
   double window_extent = 0.0;  // fraction of the edge vectors, in [0, 0.5]
+  // With window_extent > 0: when > 0, only the cross along the two edges enters the fit,
+  // the pixels c0 + a e1 + b e2 with |a| <= cross_half_width or |b| <= cross_half_width
+  // (fractions of the edge vectors, in [0, 0.5]). For ChArUco corners, whose white squares
+  // hold a marker beyond a margin: the cross stays in the margin, the window's reach
+  // along the edges does not.
+  double cross_half_width = 0.0;
   int max_iterations = 12;       // Levenberg-Marquardt iterations per pass, >= 1
   // A fit whose corner moves more than this from the initial estimate fails,
   // as a fraction of the window's smaller half-width; in (0, 2].

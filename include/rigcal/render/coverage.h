@@ -23,6 +23,11 @@ namespace rigcal {
 // Signed area (counter-clockwise positive) of a polygon.
 double PolygonArea(const Eigen::Vector2d* points, int num_points);
 
+// Signed area (the polygon's orientation) of a simple polygon's intersection with a disc:
+// exact, by splitting each edge's triangle with the centre at the circle.
+double PolygonDiscArea(const Eigen::Vector2d* points, int num_points,
+                       const Eigen::Vector2d& center, double radius);
+
 struct FootprintIntegral {
   double area = 0.0;          // |area| of the footprint, m^2
   double covered_area = 0.0;  // part of it on the sheet, m^2
@@ -36,7 +41,9 @@ struct FootprintIntegral {
 // Integrates `texture` over the convex quadrilateral `quad` (board frame,
 // metres, either orientation). With `back_side`, the sheet is uniformly
 // texture.back_albedo. Footprints spanning more than `max_cells` cells (a board
-// seen edge-on) are point-sampled at the quad's centroid instead.
+// seen edge-on) are point-sampled at the quad's centroid instead. Discs (circle
+// grids) are integrated exactly over the footprint's part inside them (a footprint
+// reaching past the sheet's edge never meets a disc, which lie inside the sheet).
 FootprintIntegral IntegrateFootprint(const BoardTexture& texture,
                                      const std::array<Eigen::Vector2d, 4>& quad, bool back_side,
                                      int max_cells = 4096);

@@ -1,0 +1,183 @@
+#include "rigcal/detection/charuco_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
+
+#include "homography.h"
+#include "rigcal/board/aruco_dictionary.h"
+#include "rigcal/detection/corner_refinement.h"
+#include "rigcal/util/error.h"
+
+namespace rigcal {
+namespace {
+
+using internal::Apply;
+using internal::Homography;
+
+void CheckRange(double value, double lo, double hi, bool lo_open, const char* field) {
+  const bool ok = (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (!ok) {
+    throw InputError("", std::string("charuco.") + field,
+                     "is " + std::to_string(value) + "; expected a value in " +
+                         (lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+}
+
+// OpenCV's own model of the board: marker corners and ids for refineDetectedMarkers.
+cv::Ptr<cv::aruco::CharucoBoard> OpenCvBoard(const Board& board) {
+  const CharucoParams& p = board.charuco();
+  cv::Ptr<cv::aruco::CharucoBoard> b = cv::aruco::CharucoBoard::create(
+      p.squares_x, p.squares_y, static_cast<float>(p.square_length),
+      static_cast<float>(p.marker_length),
+      cv::aruco::getPredefinedDictionary(FindArucoDictionary(p.dictionary)->opencv_id));
+  for (int& id : b->ids) id += p.marker_id_offset;
+  return b;
+}
+
+struct MarkerView {
+  Homography H;  // board plane (metres) -> image
+};
+
+// Homographies of the identified markers of `board`, by marker id.
+std::map<int, MarkerView> MarkerHomographies(const Board& board,
+                                             const std::vector<std::vector<cv::Point2f>>& corners,
+                                             const std::vector<int>& ids) {
+  std::map<int, MarkerView> views;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    int col = 0, row = 0;
+    if (!board.CharucoMarkerSquare(ids[i], &col, &row) || views.count(ids[i])) continue;
+    const std::array<Eigen::Vector3d, 4> object = board.CharucoMarkerCorners(ids[i]);
+    std::vector<Eigen::Vector2d> from, to;
+    for (int k = 0; k < 4; ++k) {
+      from.push_back(object[k].head<2>());
+      to.emplace_back(corners[i][k].x, corners[i][k].y);
+    }
+    MarkerView view;
+    if (internal::FitHomography(from, to, &view.H)) views[ids[i]] = view;
+  }
+  return views;
+}
+
+// Predicted pixel of the inner corner at square-grid point (gx, gy) and the image vectors
+// to its neighbours along x and y, from the markers beside it. False when no marker
+// beside it was seen or two disagree.
+bool PredictCorner(const Board& board, const std::map<int, MarkerView>& views, int gx, int gy,
+                   double max_disagreement, Eigen::Vector2d* pixel, Eigen::Vector2d* ex,
+                   Eigen::Vector2d* ey) {
+  const double L = board.charuco().square_length;
+  const Eigen::Vector2d p(gx * L, gy * L);
+  std::vector<std::array<Eigen::Vector2d, 3>> predictions;
+  for (int dy = -1; dy <= 0; ++dy) {
+    for (int dx = -1; dx <= 0; ++dx) {
+      const int marker = board.CharucoMarkerAt(gx + dx, gy + dy);
+      const auto it = views.find(marker);
+      if (marker < 0 || it == views.end()) continue;
+      const Eigen::Vector2d c = Apply(it->second.H, p);
+      predictions.push_back({c, Apply(it->second.H, p + Eigen::Vector2d(L, 0)) - c,
+                             Apply(it->second.H, p + Eigen::Vector2d(0, L)) - c});
+    }
+  }
+  if (predictions.empty()) return false;
+  if (predictions.size() == 2) {
+    const double side = std::min(predictions[0][1].norm(), predictions[0][2].norm());
+    if ((predictions[0][0] - predictions[1][0]).norm() > max_disagreement * side) return false;
+  }
+  *pixel = *ex = *ey = Eigen::Vector2d::Zero();
+  for (const auto& pr : predictions) {
+    *pixel += pr[0] / predictions.size();
+    *ex += pr[1] / predictions.size();
+    *ey += pr[2] / predictions.size();
+  }
+  return true;
+}
+
+}  // namespace
+
+void CharucoDetectorOptions::Check() const {
+  CheckRange(refine_extent, 0.0, 0.5, true, "refine_extent");
+  CheckRange(refine_margin_fraction, 0.0, 1.0, true, "refine_margin_fraction");
+  CheckRange(refine_max_radius_px, 2.0, 1e6, false, "refine_max_radius_px");
+  CheckRange(min_sigma_px, 0.0, 1e6, true, "min_sigma_px");
+  CheckRange(max_prediction_disagreement, 0.0, 1.0, true, "max_prediction_disagreement");
+  CheckRange(min_corners, 1, 1e9, false, "min_corners");
+}
+
+CharucoDetector::CharucoDetector(const TargetSet& targets, const CharucoDetectorOptions& options)
+    : options_(options) {
+  options_.Check();
+  for (const Board& b : targets.boards()) {
+    if (b.IsCharuco()) boards_.push_back(b);
+  }
+  RIGCAL_CHECK(!boards_.empty()) << "CharucoDetector needs a ChArUco board";
+}
+
+DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
+  RIGCAL_CHECK(gray.type() == CV_8UC1) << "CharucoDetector needs an 8-bit grey image";
+  DetectionResult result;
+  // One marker search per dictionary, shared by its boards.
+  std::map<std::string, std::pair<std::vector<std::vector<cv::Point2f>>, std::vector<int>>> found;
+  for (const Board& board : boards_) {
+    const std::string& name = board.charuco().dictionary;
+    auto& [corners, ids] = found[name];
+    if (corners.empty() && ids.empty()) {
+      const cv::Ptr<cv::aruco::Dictionary> dictionary =
+          cv::aruco::getPredefinedDictionary(FindArucoDictionary(name)->opencv_id);
+      const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
+      std::vector<std::vector<cv::Point2f>> rejected;
+      cv::aruco::detectMarkers(gray, dictionary, corners, ids, params, rejected);
+      for (const Board& b : boards_) {
+        if (b.charuco().dictionary != name) continue;
+        cv::aruco::refineDetectedMarkers(gray, OpenCvBoard(b), corners, ids, rejected);
+      }
+    }
+    const std::map<int, MarkerView> views = MarkerHomographies(board, corners, ids);
+    if (views.empty()) continue;
+    const CharucoParams& p = board.charuco();
+    CornerRefinementOptions ro;
+    ro.model = CornerModel::kXJunction;
+    ro.window_extent = options_.refine_extent;
+    ro.cross_half_width = std::min(options_.refine_extent,
+                                   options_.refine_margin_fraction * 0.5 *
+                                       (p.square_length - p.marker_length) / p.square_length);
+    ro.radius_px = options_.refine_max_radius_px;
+    BoardObservation obs;
+    obs.board_id = board.id();
+    int failed = 0;
+    for (int gy = p.squares_y - 1; gy >= 1; --gy) {  // ids ascend from the top row
+      for (int gx = 1; gx < p.squares_x; ++gx) {
+        Eigen::Vector2d pixel, ex, ey;
+        if (!PredictCorner(board, views, gx, gy, options_.max_prediction_disagreement, &pixel,
+                           &ex, &ey)) {
+          continue;
+        }
+        const CornerRefinementResult fit = RefineCorner(gray, pixel, ex, ey, ro);
+        if (!fit.ok) {
+          ++failed;
+          continue;
+        }
+        CornerObservation co;
+        co.corner_id = (p.squares_y - 1 - gy) * (p.squares_x - 1) + (gx - 1);  // board.h
+        co.pixel = fit.pixel;
+        co.point_in_board = board.CornerPoint(co.corner_id);
+        co.sigma_px = std::max(fit.sigma_px, options_.min_sigma_px);
+        obs.corners.push_back(co);
+      }
+    }
+    result.num_tags += static_cast<int>(views.size());
+    result.num_tags_rejected += failed;
+    if (obs.NumCorners() < options_.min_corners) continue;
+    result.boards.push_back(std::move(obs));
+  }
+  std::sort(result.boards.begin(), result.boards.end(),
+            [](const BoardObservation& a, const BoardObservation& b) { return a.board_id < b.board_id; });
+  result.status = result.boards.empty() ? DetectionStatus::kNoBoard : DetectionStatus::kOk;
+  return result;
+}
+
+}  // namespace rigcal

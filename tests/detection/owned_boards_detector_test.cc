@@ -1,0 +1,137 @@
+// ChArUco and circle-grid detection on renders (issue 20), measured against the truth and
+// side by side with OpenCV's own pipelines on the same images:
+// cv::aruco::interpolateCornersCharuco (after detectMarkers) and cv::findCirclesGrid.
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "detection_test_util.h"
+#include "rigcal/board/aruco_dictionary.h"
+#include "rigcal/detection/charuco_detector.h"
+#include "rigcal/detection/circlegrid_detector.h"
+#include "rigcal/io/target_yaml.h"
+
+namespace rigcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string RenderedSet(const std::string& name) {
+  const std::string dir = std::string(RIGCAL_RENDERED_DIR) + "/" + name;
+  return fs::exists(dir + "/groundtruth/corners.csv") ? dir : "";
+}
+
+// Runs `detect` on every image of a rendered set and matches it with the truth.
+template <typename Detect>
+testing::MatchStats MatchSet(const std::string& dir, const TargetSet& targets, Detect detect) {
+  const testing::CornerTruth truth = testing::ReadCornerTruth(dir + "/groundtruth/corners.csv");
+  testing::MatchStats stats;
+  for (int cam = 0; fs::exists(dir + "/cam" + std::to_string(cam)); ++cam) {
+    for (const auto& e : fs::directory_iterator(dir + "/cam" + std::to_string(cam))) {
+      const auto it = truth.find({e.path().stem().string(), cam});
+      const std::map<int, Eigen::Vector2d> none;
+      stats.Add(testing::Match(targets, it == truth.end() ? none : it->second,
+                               detect(cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE))));
+    }
+  }
+  return stats;
+}
+
+// OpenCV's ChArUco corners: detectMarkers, then interpolateCornersCharuco (local
+// homographies and cornerSubPix; no camera model), ids as rigcal's (the same board).
+DetectionResult OpenCvCharuco(const Board& board, const cv::Mat& gray) {
+  const CharucoParams& p = board.charuco();
+  const cv::Ptr<cv::aruco::Dictionary> dictionary =
+      cv::aruco::getPredefinedDictionary(FindArucoDictionary(p.dictionary)->opencv_id);
+  const cv::Ptr<cv::aruco::CharucoBoard> cv_board = cv::aruco::CharucoBoard::create(
+      p.squares_x, p.squares_y, static_cast<float>(p.square_length),
+      static_cast<float>(p.marker_length), dictionary);
+  std::vector<std::vector<cv::Point2f>> marker_corners;
+  std::vector<int> marker_ids;
+  cv::aruco::detectMarkers(gray, dictionary, marker_corners, marker_ids);
+  DetectionResult result;
+  if (marker_ids.empty()) return result;
+  std::vector<cv::Point2f> corners;
+  std::vector<int> ids;
+  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, cv_board, corners, ids);
+  BoardObservation obs;
+  obs.board_id = board.id();
+  for (size_t i = 0; i < ids.size(); ++i) {
+    CornerObservation c;
+    c.corner_id = ids[i];
+    c.pixel = Eigen::Vector2d(corners[i].x, corners[i].y);
+    obs.corners.push_back(c);
+  }
+  result.boards.push_back(obs);
+  return result;
+}
+
+TEST(OwnedBoards, CharucoOnRenderedStereoSetBeatsOpenCv) {
+  const std::string dir = RenderedSet("stereo_charuco");
+  ASSERT_FALSE(dir.empty()) << "render fixture stereo_charuco missing";
+  const TargetSet targets = ReadTargetYaml(dir + "/target.yaml");
+  ASSERT_TRUE(targets.board(0).IsCharuco());
+  const CharucoDetector detector(targets, CharucoDetectorOptions());
+  const testing::MatchStats ours =
+      MatchSet(dir, targets, [&](const cv::Mat& g) { return detector.Detect(g); });
+  const testing::MatchStats opencv =
+      MatchSet(dir, targets, [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g); });
+  std::cout << "[ charuco ] rigcal: " << ours.ToString() << "\n[ charuco ] OpenCV "
+            << "interpolateCornersCharuco: " << opencv.ToString() << "\n";
+  EXPECT_EQ(ours.wrong, 0);
+  EXPECT_GE(ours.Recall(), 0.99);  // measured 0.995
+  EXPECT_LE(ours.Rms(), 0.012);    // measured 0.006 px per axis
+  EXPECT_LT(ours.Rms(), 0.5 * opencv.Rms());
+  EXPECT_GE(ours.Recall(), opencv.Recall() - 0.01);
+}
+
+TEST(OwnedBoards, AsymmetricCircleGridOnRenderedStereoSetBeatsOpenCv) {
+  const std::string dir = RenderedSet("stereo_acircles");
+  ASSERT_FALSE(dir.empty()) << "render fixture stereo_acircles missing";
+  const TargetSet targets = ReadTargetYaml(dir + "/target.yaml");
+  ASSERT_TRUE(targets.board(0).IsCircleGrid());
+  const CircleGridDetector ours_detector(targets, CircleGridDetectorOptions());
+  CircleGridDetectorOptions no_correction;
+  no_correction.correct_perspective = false;
+  const CircleGridDetector centroid_only(targets, no_correction);
+  CircleGridDetectorOptions raw;
+  raw.refine_centers = false;  // cv::findCirclesGrid's centres, labelled by rigcal
+  const CircleGridDetector opencv_detector(targets, raw);
+  const testing::MatchStats ours =
+      MatchSet(dir, targets, [&](const cv::Mat& g) { return ours_detector.Detect(g); });
+  const testing::MatchStats centroids =
+      MatchSet(dir, targets, [&](const cv::Mat& g) { return centroid_only.Detect(g); });
+  const testing::MatchStats opencv =
+      MatchSet(dir, targets, [&](const cv::Mat& g) { return opencv_detector.Detect(g); });
+  std::cout << "[ circles ] rigcal: " << ours.ToString()
+            << "\n[ circles ] rigcal without the centroid offsets: " << centroids.ToString()
+            << "\n[ circles ] OpenCV findCirclesGrid: " << opencv.ToString() << "\n";
+  EXPECT_EQ(ours.wrong, 0);
+  EXPECT_GE(ours.Recall(), 0.995);  // measured 0.9997
+  EXPECT_LE(ours.Rms(), 0.008);     // measured 0.0052 px per axis
+  EXPECT_LT(ours.Rms(), centroids.Rms());
+  EXPECT_LT(ours.Rms(), 0.25 * opencv.Rms());
+}
+
+// A symmetric grid turned in the image plane: the ids follow the board whatever the roll
+// (up to the half turn the grid cannot tell, which the detector flags).
+TEST(OwnedBoards, SymmetricCircleGridIsFlaggedAmbiguous) {
+  CircleGridParams p;
+  p.rows = 4;
+  p.cols = 5;
+  p.spacing = 0.03;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 2);
+  p.cols = 4;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 4);
+  p.asymmetric = true;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 2);
+  p.rows = 11;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 1);
+}
+
+}  // namespace
+}  // namespace rigcal
