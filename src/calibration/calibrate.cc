@@ -254,6 +254,7 @@ VisualOdometryReport ReportOf(const VisualOdometryResult& vo) {
   r.stats = vo.stats;
   r.skipped_images = vo.skipped_images;
   r.tracked_features = vo.tracked_features;
+  r.reprojection_rms_px = vo.reprojection_rms_px;
   r.localised = vo.localised;
   r.keyframe = vo.keyframe;
   for (size_t f = 0; f < vo.T_world_cam.size() && f < vo.localised.size(); ++f) {

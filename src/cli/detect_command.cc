@@ -33,7 +33,7 @@ void WriteDrawing(const cv::Mat& gray, const DetectionResult& result, const std:
 }  // namespace
 
 int RunDetect(int argc, char** argv) {
-  CLI::App app("Detect AprilGrid / AprilTag-grid / checkerboard corners in every image of a dataset\n"
+  CLI::App app("Detect AprilGrid / AprilTag-grid / checkerboard / ChArUco / circle-grid corners in every image of a dataset\n"
                "and write them as observation CSV files (one per camera).",
                "rigcal detect");
   std::string dataset_dir, target_path, out_dir;

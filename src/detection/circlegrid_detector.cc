@@ -96,24 +96,33 @@ bool LabelGrid(const Board& board, const std::vector<cv::Point2f>& centers,
   return chosen_count > 0;
 }
 
-// The board-to-image map near one circle: a quadratic polynomial in board coordinates
-// relative to the circle's centre (in units of the grid spacing), fitted to the 3x3
-// nearest circles of the grid. Perspective and lens distortion both bend the map; their
-// second derivatives are what moves a circle's image centroid off the image of its centre.
+// The board-to-image map near one circle: a cubic polynomial in board coordinates relative
+// to the circle's centre (in units of the grid spacing), fitted to the 5x5 nearest circles
+// of the grid (a quadratic on the 3x3 nearest where the grid is smaller). Perspective and
+// lens distortion both bend the map; its curvature is what moves a circle's image centroid
+// off the image of its centre. A quadratic on 3x3 circles left 25% of the distortion's
+// effect (-0.0024 px at 200 px from the principal point on the stereo_acircles render, a
+// 1.4e-5 scale error of the grid); the cubic on 5x5 leaves under 0.001 px.
 struct LocalMap {
   Eigen::Vector2d center;  // board frame, metres
   double scale = 1.0;      // metres per unit
-  Eigen::Matrix<double, 2, 6> A;
-  static Eigen::Matrix<double, 6, 1> Basis(const Eigen::Vector2d& q) {
-    Eigen::Matrix<double, 6, 1> b;
-    b << 1.0, q.x(), q.y(), q.x() * q.x(), q.x() * q.y(), q.y() * q.y();
+  int degree = 3;          // 2 or 3
+  Eigen::Matrix<double, 2, 10> A = Eigen::Matrix<double, 2, 10>::Zero();
+  static Eigen::Matrix<double, 10, 1> Basis(const Eigen::Vector2d& q) {
+    const double x = q.x(), y = q.y();
+    Eigen::Matrix<double, 10, 1> b;
+    b << 1.0, x, y, x * x, x * y, y * y, x * x * x, x * x * y, x * y * y, y * y * y;
     return b;
   }
+  static int NumTerms(int degree) { return degree == 3 ? 10 : 6; }
   Eigen::Vector2d operator()(const Eigen::Vector2d& q) const { return A * Basis(q); }
   Eigen::Matrix2d Jacobian(const Eigen::Vector2d& q) const {
+    const double x = q.x(), y = q.y();
     Eigen::Matrix2d J;
-    J.col(0) = A.col(1) + 2.0 * q.x() * A.col(3) + q.y() * A.col(4);
-    J.col(1) = A.col(2) + q.x() * A.col(4) + 2.0 * q.y() * A.col(5);
+    J.col(0) = A.col(1) + 2.0 * x * A.col(3) + y * A.col(4) + 3.0 * x * x * A.col(6) +
+               2.0 * x * y * A.col(7) + y * y * A.col(8);
+    J.col(1) = A.col(2) + x * A.col(4) + 2.0 * y * A.col(5) + x * x * A.col(7) +
+               2.0 * x * y * A.col(8) + 3.0 * y * y * A.col(9);
     return J;
   }
 };
@@ -121,24 +130,29 @@ struct LocalMap {
 bool FitLocalMap(const Board& board, const std::vector<Eigen::Vector2d>& pixels, int row, int col,
                  LocalMap* map) {
   const CircleGridParams& p = board.circlegrid();
-  if (p.rows < 3 || p.cols < 3) return false;
-  const int r0 = std::clamp(row - 1, 0, p.rows - 3), c0 = std::clamp(col - 1, 0, p.cols - 3);
+  const int span = std::min(p.rows, p.cols) >= 5 ? 5 : 3;
+  if (std::min(p.rows, p.cols) < span) return false;
+  map->degree = span == 5 ? 3 : 2;
+  const int terms = LocalMap::NumTerms(map->degree);
+  const int r0 = std::clamp(row - span / 2, 0, p.rows - span);
+  const int c0 = std::clamp(col - span / 2, 0, p.cols - span);
   map->center = board.CornerPoint(row * p.cols + col).head<2>();
   map->scale = p.spacing;
-  Eigen::Matrix<double, 9, 6> M;
-  Eigen::Matrix<double, 9, 2> y;
+  Eigen::MatrixXd M(span * span, terms);
+  Eigen::MatrixXd y(span * span, 2);
   int k = 0;
-  for (int r = r0; r < r0 + 3; ++r) {
-    for (int c = c0; c < c0 + 3; ++c, ++k) {
+  for (int r = r0; r < r0 + span; ++r) {
+    for (int c = c0; c < c0 + span; ++c, ++k) {
       const int id = r * p.cols + c;
       const Eigen::Vector2d q = (board.CornerPoint(id).head<2>() - map->center) / map->scale;
-      M.row(k) = LocalMap::Basis(q).transpose();
+      M.row(k) = LocalMap::Basis(q).head(terms).transpose();
       y.row(k) = pixels[id].transpose();
     }
   }
-  const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 9, 6>> qr(M);
-  if (qr.rank() < 6) return false;
-  map->A = qr.solve(y).transpose();
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  if (qr.rank() < terms) return false;
+  map->A.setZero();
+  map->A.leftCols(terms) = qr.solve(y).transpose();
   return map->A.allFinite();
 }
 

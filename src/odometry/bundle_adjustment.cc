@@ -166,6 +166,9 @@ struct Information {
   double squares = 0.0;
   int observations = 0;
   int points = 0;
+  // Per block l (frames[l]): sum of squared residuals and observations.
+  std::vector<double> frame_squares;
+  std::vector<int> frame_observations;
 };
 
 Information AccumulateInformation(const Camera& camera, const Map& map,
@@ -180,6 +183,8 @@ Information AccumulateInformation(const Camera& camera, const Map& map,
   Information sum;
   sum.info = Eigen::MatrixXd::Zero(6 * count, 6 * count);
   sum.meat = Eigen::MatrixXd::Zero(6 * count, 6 * count);
+  sum.frame_squares.assign(count, 0.0);
+  sum.frame_observations.assign(count, 0);
   std::vector<int> seen;
   std::vector<Eigen::Matrix<double, 6, 3>> cross;
   std::vector<Vector6d> gradient;
@@ -213,6 +218,8 @@ Information AccumulateInformation(const Camera& camera, const Map& map,
       sum.weighted_squares += w * residual.squaredNorm();
       sum.squares += residual.squaredNorm();
       ++sum.observations;
+      sum.frame_squares[l] += residual.squaredNorm();
+      ++sum.frame_observations[l];
     }
     ++sum.points;
     const Eigen::Matrix3d point_cov = PseudoInverse3(point_info);
@@ -283,6 +290,12 @@ PoseCovariance ComputePoseCovariance(const Camera& camera, const Map& map,
   result.points = sum.points;
   const int dof = 2 * sum.observations - (6 * count + 3 * sum.points - 7);
   result.rms_px = std::sqrt(sum.squares / sum.observations);
+  result.frame_rms_px.assign(count, 0.0);
+  for (int l = 0; l < count; ++l) {
+    if (sum.frame_observations[l] > 0) {
+      result.frame_rms_px[l] = std::sqrt(sum.frame_squares[l] / sum.frame_observations[l]);
+    }
+  }
   result.sigma_px =
       fixed_sigma_px > 0.0 ? fixed_sigma_px : std::sqrt(sum.weighted_squares / std::max(dof, 1));
   // Only the pose parameters attenuate the tracks' gradient contributions (the

@@ -522,6 +522,10 @@ void Pipeline::Finish(const std::vector<std::string>& frame_ids, VisualOdometryR
   result->T_world_cam.assign(count, Rigid3::Identity());
   result->localised.assign(count, false);
   result->keyframe.assign(count, false);
+  result->reprojection_rms_px.assign(count, -1.0);
+  for (size_t l = 0; l < frames.size(); ++l) {
+    result->reprojection_rms_px[frames[l]] = covariance.frame_rms_px[l];
+  }
   for (int f : frames) {
     result->T_world_cam[f] = map_.frames[f].cam_from_world.Inverse();
     result->localised[f] = true;

@@ -58,8 +58,9 @@ std::string FrameErrorPlot(const CameraReport& c) {
 }
 
 // A visual-odometry camera: the features it tracked from frame to frame (keyframes and frames
-// it could not localise marked), and its trajectory seen from above (x right, z forward, in
-// the odometry's units). Empty without per-frame figures.
+// it could not localise marked), each localised frame's reprojection RMS in the final
+// adjustment (a frame the odometry fits badly stands out), and its trajectory seen from above
+// (x right, z forward, in the odometry's units). Empty without per-frame figures.
 std::string VisualOdometryPlots(const CameraReport& c) {
   const VisualOdometryReport& vo = c.vo;
   if (vo.tracked_features.empty()) return "";
@@ -81,6 +82,20 @@ std::string VisualOdometryPlots(const CameraReport& c) {
   if (!lost.x.empty()) tracks.series.push_back(lost);
   PlotStyle tracks_style{560, 360, "Features tracked per frame " + c.name, "", ""};
   std::string h = Img(LinePlotPng({tracks}, tracks_style), tracks_style.title);
+  LineSeries residual{"reprojection RMS", {}, {}, 0, 1, true, true};
+  for (size_t f = 0; f < vo.reprojection_rms_px.size(); ++f) {
+    if (vo.reprojection_rms_px[f] < 0.0) continue;  // not localised
+    residual.x.push_back(static_cast<double>(f));
+    residual.y.push_back(vo.reprojection_rms_px[f]);
+  }
+  if (!residual.x.empty()) {
+    LinePanel residuals;
+    residuals.x_label = "frame";
+    residuals.y_label = "RMS (px)";
+    residuals.series = {residual};
+    PlotStyle style{560, 360, "Visual-odometry reprojection residuals " + c.name, "", ""};
+    h += Img(LinePlotPng({residuals}, style), style.title);
+  }
   if (vo.centres.size() >= 2) {
     LineSeries path{"camera centre", {}, {}, 0, 1, true, true};
     for (const Eigen::Vector3d& p : vo.centres) path.x.push_back(p.x()), path.y.push_back(p.z());

@@ -28,9 +28,12 @@ TEST_P(OwnedBoardStereo, ModelAWithinTheIssueTolerances) {
   const ModelError e = ErrorOf(A, GroundTruth(set));
   std::printf("%s Model A: translation error %.4f mm, rotation error %.5f deg, max %.2f sigma\n",
               set.c_str(), e.trans_mm, e.rot_deg, e.max_sigmas);
-  // Measured: charuco 0.012 mm / 0.0012 deg, acircles 0.009 mm / 0.0023 deg.
+  // Measured: charuco 0.012 mm / 0.0012 deg (1.6 sigma), acircles 0.005 mm / 0.0012 deg
+  // (3.4 sigma: its sigmas are a few micrometres, and a residual centre bias of under
+  // 0.001 px shows at that level).
   EXPECT_LE(e.trans_mm, 0.05);
   EXPECT_LE(e.rot_deg, 0.005);
+  EXPECT_LE(e.max_sigmas, set == "stereo_charuco" ? 3.0 : 4.0);
   for (const Json& camera : j["cameras"]) {
     EXPECT_LT(camera["reprojection_rms_px"].get<double>(), 0.03) << camera["name"];
   }

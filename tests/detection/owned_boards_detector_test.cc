@@ -43,7 +43,10 @@ testing::MatchStats MatchSet(const std::string& dir, const TargetSet& targets, D
 
 // OpenCV's ChArUco corners: detectMarkers, then interpolateCornersCharuco (local
 // homographies and cornerSubPix; no camera model), ids as rigcal's (the same board).
-DetectionResult OpenCvCharuco(const Board& board, const cv::Mat& gray) {
+// OpenCV 4.6 shifts its refined corners by +0.5 px in x and y (it moves the start of
+// cornerSubPix by -0.5 px and the result back by +0.5; opencv_contrib #3024, undone
+// upstream in opencv #28380): `unshift` takes that half pixel off again.
+DetectionResult OpenCvCharuco(const Board& board, const cv::Mat& gray, bool unshift) {
   const CharucoParams& p = board.charuco();
   const cv::Ptr<cv::aruco::Dictionary> dictionary =
       cv::aruco::getPredefinedDictionary(FindArucoDictionary(p.dictionary)->opencv_id);
@@ -64,6 +67,7 @@ DetectionResult OpenCvCharuco(const Board& board, const cv::Mat& gray) {
     CornerObservation c;
     c.corner_id = ids[i];
     c.pixel = Eigen::Vector2d(corners[i].x, corners[i].y);
+    if (unshift) c.pixel -= Eigen::Vector2d(0.5, 0.5);
     obs.corners.push_back(c);
   }
   result.boards.push_back(obs);
@@ -78,14 +82,19 @@ TEST(OwnedBoards, CharucoOnRenderedStereoSetBeatsOpenCv) {
   const CharucoDetector detector(targets, CharucoDetectorOptions());
   const testing::MatchStats ours =
       MatchSet(dir, targets, [&](const cv::Mat& g) { return detector.Detect(g); });
-  const testing::MatchStats opencv =
-      MatchSet(dir, targets, [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g); });
+  const testing::MatchStats opencv = MatchSet(
+      dir, targets, [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g, false); });
+  const testing::MatchStats unshifted = MatchSet(
+      dir, targets, [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g, true); });
   std::cout << "[ charuco ] rigcal: " << ours.ToString() << "\n[ charuco ] OpenCV "
-            << "interpolateCornersCharuco: " << opencv.ToString() << "\n";
+            << "interpolateCornersCharuco: " << opencv.ToString()
+            << "\n[ charuco ] the same less OpenCV 4.6's +0.5 px shift: " << unshifted.ToString()
+            << "\n";
+  EXPECT_GT(opencv.Rms(), 0.6);  // the half-pixel shift: 0.69 px
   EXPECT_EQ(ours.wrong, 0);
   EXPECT_GE(ours.Recall(), 0.99);  // measured 0.995
-  EXPECT_LE(ours.Rms(), 0.012);    // measured 0.006 px per axis
-  EXPECT_LT(ours.Rms(), 0.5 * opencv.Rms());
+  EXPECT_LE(ours.Rms(), 0.012);    // measured 0.0085 px (RMS of the 2D error)
+  EXPECT_LT(ours.Rms(), 0.5 * unshifted.Rms());
   EXPECT_GE(ours.Recall(), opencv.Recall() - 0.01);
 }
 
@@ -112,7 +121,7 @@ TEST(OwnedBoards, AsymmetricCircleGridOnRenderedStereoSetBeatsOpenCv) {
             << "\n[ circles ] OpenCV findCirclesGrid: " << opencv.ToString() << "\n";
   EXPECT_EQ(ours.wrong, 0);
   EXPECT_GE(ours.Recall(), 0.995);  // measured 0.9997
-  EXPECT_LE(ours.Rms(), 0.008);     // measured 0.0052 px per axis
+  EXPECT_LE(ours.Rms(), 0.008);     // measured 0.0065 px (RMS of the 2D error)
   EXPECT_LT(ours.Rms(), centroids.Rms());
   EXPECT_LT(ours.Rms(), 0.25 * opencv.Rms());
 }

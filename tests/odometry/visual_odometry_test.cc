@@ -70,6 +70,22 @@ void ExpectAccurateAndHonest(bool distortion) {
   EXPECT_GE(result.stats.map_points, 800);
   EXPECT_GE(result.stats.min_tracked_features, 200);
   EXPECT_LT(result.stats.reprojection_rms_px, 0.15);
+  // Per frame (the report's residual plot): every localised frame has an RMS, none far
+  // above the overall one on this clean sequence, and their spread brackets it.
+  ASSERT_EQ(result.reprojection_rms_px.size(), result.frame_ids.size());
+  double lo = 1e9, hi = 0.0;
+  for (size_t f = 0; f < result.frame_ids.size(); ++f) {
+    if (!result.localised[f]) {
+      EXPECT_EQ(result.reprojection_rms_px[f], -1.0);
+      continue;
+    }
+    lo = std::min(lo, result.reprojection_rms_px[f]);
+    hi = std::max(hi, result.reprojection_rms_px[f]);
+  }
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LE(lo, result.stats.reprojection_rms_px);
+  EXPECT_GE(hi, result.stats.reprojection_rms_px);
+  EXPECT_LT(hi, 3.0 * result.stats.reprojection_rms_px);
 
   // Consecutive frames, and frames 10, 15, 20 apart (every 5th start).
   for (int step : {1, 10, 15, 20}) {

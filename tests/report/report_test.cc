@@ -157,6 +157,13 @@ TEST(Html, SelfContainedWithEveryPlot) {
   report.cameras[1].vo.centres = {{0, 0, 0}, {0.1, 0, 0.02}, {0.2, 0.01, 0.05}};
   const std::string with_vo = HtmlReportString(report);
   EXPECT_EQ(CountPlots(with_vo), 7 - 2 + 2);
+  EXPECT_EQ(with_vo.find("Visual-odometry reprojection residuals"), std::string::npos);
+  // With the final adjustment's per-frame RMS: a third plot.
+  report.cameras[1].vo.reprojection_rms_px = {0.21, 0.25, 0.9, -1.0};
+  const std::string with_residuals = HtmlReportString(report);
+  EXPECT_EQ(CountPlots(with_residuals), 7 - 2 + 3);
+  EXPECT_NE(with_residuals.find("alt=\"Visual-odometry reprojection residuals cam1\""),
+            std::string::npos);
   EXPECT_NE(with_vo.find("alt=\"Features tracked per frame cam1\""), std::string::npos);
   EXPECT_NE(with_vo.find("alt=\"Visual-odometry trajectory cam1 (from above)\""),
             std::string::npos);

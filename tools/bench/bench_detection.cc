@@ -9,9 +9,14 @@
 // otherwise spread over all cores; apriltag's nthreads = 1; rigcal's
 // detectors use one thread per image), one detector object per method;
 // timing excludes rendering and image reading. After each set a line gives
-// rigcal's time over the fastest peer's.
+// rigcal's time over the fastest peer's. Then boards people own (issue 20): the
+// product's renderer draws the ChArUco and asymmetric circle-grid stereo scenes of
+// tests/calibration/scenes (640x480, noise 1, blur 0.8; into a temporary folder), and
+// rigcal's CharucoDetector and CircleGridDetector run beside OpenCV's detectMarkers +
+// interpolateCornersCharuco (as OpenCV 4.6 returns them, and less its +0.5 px shift) and
+// cv::findCirclesGrid (its blob centres, ids by rigcal's labelling).
 //
-//   build/bench_detection [--views N] [--euroc DIR] [--repeats R] [--only TEXT] [--size W]
+//   build/bench_detection [--views N] [--euroc DIR] [--scenes DIR] [--repeats R] [--only TEXT] [--size W]
 //
 // --repeats R: time each method R times over the set, the repeats
 // interleaved across the methods, and report each one's fastest run (the
@@ -42,14 +47,21 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "rigcal/board/aruco_dictionary.h"
 #include "rigcal/detection/aprilgrid_detector.h"
+#include "rigcal/detection/charuco_detector.h"
 #include "rigcal/detection/checkerboard_detector.h"
+#include "rigcal/detection/circlegrid_detector.h"
+#include "rigcal/render/render_dataset.h"
 #include "rigcal/util/random.h"
 #include "synthetic_board.h"
 
@@ -279,15 +291,106 @@ Corners OrderLike(const std::vector<cv::Point2f>& pts, int cols, int rows, const
   return best;
 }
 
+// The images of a scene rendered by the product's renderer, with the truth of camera 0
+// and 1 (every board corner on the image counts as expected).
+std::vector<Image> RenderScene(const std::string& scene_path, const std::string& out_dir) {
+  const rigcal::Scene scene = rigcal::ReadSceneYaml(scene_path);
+  rigcal::RenderOptions options;
+  options.overwrite = true;
+  rigcal::RenderDataset(scene, options, out_dir);
+  std::map<std::pair<std::string, int>, Corners> truth;
+  std::FILE* f = std::fopen((out_dir + "/groundtruth/corners.csv").c_str(), "r");
+  char line[512];
+  while (f != nullptr && std::fgets(line, sizeof line, f) != nullptr) {
+    if (line[0] == '#') continue;
+    char stamp[64];
+    int cam = 0, board = 0, id = 0;
+    double u = 0, v = 0;
+    if (std::sscanf(line, "%63[^,],%d,%d,%d,%lf,%lf", stamp, &cam, &board, &id, &u, &v) == 6) {
+      truth[{stamp, cam}][id] = Eigen::Vector2d(u, v);
+    }
+  }
+  if (f != nullptr) std::fclose(f);
+  std::vector<Image> images;
+  for (const auto& [key, corners] : truth) {
+    Image im;
+    im.gray = cv::imread(out_dir + "/cam" + std::to_string(key.second) + "/" + key.first + ".png",
+                         cv::IMREAD_GRAYSCALE);
+    im.truth = im.expected = corners;
+    if (!im.gray.empty()) images.push_back(std::move(im));
+  }
+  return images;
+}
+
+Corners OpenCvCharuco(const Board& board, const cv::Mat& gray, bool unshift) {
+  const rigcal::CharucoParams& p = board.charuco();
+  const auto dict = cv::aruco::getPredefinedDictionary(rigcal::FindArucoDictionary(p.dictionary)->opencv_id);
+  const auto cv_board = cv::aruco::CharucoBoard::create(p.squares_x, p.squares_y,
+                                                         static_cast<float>(p.square_length),
+                                                         static_cast<float>(p.marker_length), dict);
+  std::vector<std::vector<cv::Point2f>> quads;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(gray, dict, quads, ids);
+  Corners out;
+  if (ids.empty()) return out;
+  std::vector<cv::Point2f> corners;
+  std::vector<int> corner_ids;
+  cv::aruco::interpolateCornersCharuco(quads, ids, gray, cv_board, corners, corner_ids);
+  const double shift = unshift ? 0.5 : 0.0;
+  for (size_t i = 0; i < corner_ids.size(); ++i) {
+    out[corner_ids[i]] = Eigen::Vector2d(corners[i].x - shift, corners[i].y - shift);
+  }
+  return out;
+}
+
+void RunOwnedBoards(const std::string& scenes_dir) {
+  const std::string tmp =
+      (std::filesystem::temp_directory_path() / ("rigcal_bench_owned_" + std::to_string(::getpid())))
+          .string();
+  const std::string charuco_scene = scenes_dir + "/stereo_charuco.yaml";
+  const std::string circles_scene = scenes_dir + "/stereo_acircles.yaml";
+  if (!std::filesystem::exists(charuco_scene) || !std::filesystem::exists(circles_scene)) {
+    std::printf("(scenes for ChArUco / circle grids not found in %s: skipped)\n", scenes_dir.c_str());
+    return;
+  }
+  {
+    const auto images = RenderScene(charuco_scene, tmp + "/charuco");
+    const rigcal::TargetSet targets = rigcal::ReadSceneYaml(charuco_scene).targets;
+    const rigcal::CharucoDetector detector(targets, rigcal::CharucoDetectorOptions());
+    std::printf("ChArUco 9x7 DICT_4X4_50, 640x480, %zu rendered images\n", images.size());
+    RunSet({{"rigcal CharucoDetector", [&](const cv::Mat& g) { return ToCorners(detector.Detect(g)); }},
+            {"OpenCV detectMarkers + interpolateCorners",
+             [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g, false); }},
+            {"  the same less OpenCV 4.6's +0.5 px shift",
+             [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g, true); }}},
+           images);
+  }
+  {
+    const auto images = RenderScene(circles_scene, tmp + "/circles");
+    const rigcal::TargetSet targets = rigcal::ReadSceneYaml(circles_scene).targets;
+    const rigcal::CircleGridDetector detector(targets, rigcal::CircleGridDetectorOptions());
+    rigcal::CircleGridDetectorOptions raw;
+    raw.refine_centers = false;
+    const rigcal::CircleGridDetector opencv(targets, raw);
+    std::printf("Asymmetric circle grid 6x11, 640x480, %zu rendered images\n", images.size());
+    RunSet({{"rigcal CircleGridDetector", [&](const cv::Mat& g) { return ToCorners(detector.Detect(g)); }},
+            {"cv::findCirclesGrid (blob centres)", [&](const cv::Mat& g) { return ToCorners(opencv.Detect(g)); }}},
+           images);
+  }
+  std::filesystem::remove_all(tmp);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int views = 30;
   int only_width = 0;
   std::string euroc = std::string(RIGCAL_SHARED_DATA_DIR) + "/euroc_cam_april/images";
+  std::string scenes = std::string(RIGCAL_SOURCE_DIR) + "/tests/calibration/scenes";
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--euroc")) euroc = argv[i + 1];
+    if (!std::strcmp(argv[i], "--scenes")) scenes = argv[i + 1];
     if (!std::strcmp(argv[i], "--repeats")) g_repeats = std::max(1, std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--only")) g_only = argv[i + 1];
     if (!std::strcmp(argv[i], "--size")) only_width = std::atoi(argv[i + 1]);
@@ -345,6 +448,9 @@ int main(int argc, char** argv) {
                return OrderLike(pts, 9, 6, truth_of.at(&g)->truth);
              }}},
            boards);
+  }
+  if (g_only.empty() || Selected("CharucoDetector") || Selected("CircleGridDetector")) {
+    RunOwnedBoards(scenes);
   }
   if (g_only.empty() && std::filesystem::is_directory(euroc)) {
     std::printf("Real EuRoC images (%s): tags found of 36 fully visible, per image\n", euroc.c_str());

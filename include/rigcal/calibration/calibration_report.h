@@ -108,6 +108,7 @@ struct VisualOdometryReport {
   // whether the frame was localised and whether it is a keyframe; and the camera centres of
   // the localised frames in the odometry's world frame (VO units: the scale is Model C's).
   std::vector<int> tracked_features;
+  std::vector<double> reprojection_rms_px;  // final adjustment, pixels; -1: not localised
   std::vector<bool> localised;
   std::vector<bool> keyframe;
   std::vector<Eigen::Vector3d> centres;

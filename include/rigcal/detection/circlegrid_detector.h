@@ -11,8 +11,9 @@
 //    and vignetting cancel). Blur and pixel integration are symmetric, so they do not
 //    move the centroid, and no threshold enters. The projected centre of a circle is not
 //    the centre of its image ellipse under perspective: the offset between the two is
-//    computed from the local board-to-image homography (fitted to the neighbouring
-//    centres) and removed. Each centre's sigma is propagated from the ring's noise.
+//    computed from the local board-to-image map (a cubic fitted to the 5x5 neighbouring
+//    centres, which follows lens distortion as well as perspective) and removed. Each
+//    centre's sigma is propagated from the ring's noise.
 #pragma once
 
 #include <vector>

@@ -237,6 +237,9 @@ struct VisualOdometryResult {
   std::vector<std::string> skipped_images;
   // Features tracked from the previous frame, per frame (0 for the first and unreadable ones).
   std::vector<int> tracked_features;
+  // RMS of each frame's reprojection residuals in the final adjustment (its inlier
+  // observations of good points), pixels, per frame; -1 where not localised.
+  std::vector<double> reprojection_rms_px;
   VoTrackStats stats;
   // Joint covariance of the localised frames' T_world_cam (6L x 6L, left
   // perturbation [omega; v], world frame, VO units) in the gauge of the file
