@@ -117,6 +117,19 @@ CharucoDetector::CharucoDetector(const TargetSet& targets, const CharucoDetector
   RIGCAL_CHECK(!boards_.empty()) << "CharucoDetector needs a ChArUco board";
 }
 
+std::string ArucoDictionaryInImage(const cv::Mat& gray, int min_markers) {
+  RIGCAL_CHECK(gray.type() == CV_8UC1) << "ArucoDictionaryInImage needs an 8-bit grey image";
+  for (const char* name :
+       {"DICT_4X4_50", "DICT_5X5_100", "DICT_6X6_250", "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL"}) {
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(gray, cv::aruco::getPredefinedDictionary(FindArucoDictionary(name)->opencv_id),
+                             corners, ids);
+    if (static_cast<int>(ids.size()) >= min_markers) return name;
+  }
+  return "";
+}
+
 DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
   RIGCAL_CHECK(gray.type() == CV_8UC1) << "CharucoDetector needs an 8-bit grey image";
   DetectionResult result;

@@ -188,6 +188,7 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
   const TargetSet flipped_targets = has_aprilgrid ? TargetSet(flipped) : TargetSet();
   struct Outcome {
     bool readable = false, target = false, tags = false, other_border = false;
+    std::string aruco;  // an ArUco dictionary seen
   };
   std::vector<Outcome> outcomes(paths.size());
   ParallelFor(static_cast<int>(paths.size()), num_threads, [&](int i) {
@@ -217,16 +218,18 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
     if (o.target) return;
     if (has_aprilgrid) {
       o.other_border = !BoardDetector(flipped_targets, flipped_options).Detect(gray).boards.empty();
-      return;
-    }
-    for (int bits : {2, 1}) {
-      BoardDetector tags(AnyTagsTarget(bits), options);
-      const DetectionResult r = tags.Detect(gray);
-      if (r.num_tags + r.num_tags_rejected >= 4) {
-        o.tags = true;
-        return;
+      if (o.other_border) return;
+    } else {
+      for (int bits : {2, 1}) {
+        BoardDetector tags(AnyTagsTarget(bits), options);
+        const DetectionResult r = tags.Detect(gray);
+        if (r.num_tags + r.num_tags_rejected >= 4) {
+          o.tags = true;
+          return;
+        }
       }
     }
+    o.aruco = ArucoDictionaryInImage(gray);
   });
   TargetProbe probe;
   for (size_t i = 0; i < paths.size(); ++i) {
@@ -236,12 +239,22 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
     probe.num_with_target += outcomes[i].target;
     probe.num_with_tags += outcomes[i].tags;
     probe.num_with_other_border += outcomes[i].other_border;
+    if (!outcomes[i].aruco.empty()) {
+      ++probe.num_with_aruco;
+      if (probe.aruco_dictionary.empty()) probe.aruco_dictionary = outcomes[i].aruco;
+    }
   }
   if (probe.TargetMissing() && probe.num_with_other_border > 0) {
     probe.other_border_bits = 3 - border_bits;
     probe.seen_instead = "the AprilGrid with " + std::to_string(probe.other_border_bits) +
                          "-bit tag borders in " + std::to_string(probe.num_with_other_border) +
                          " of " + std::to_string(probe.num_probed) + " images";
+  }
+  if (probe.TargetMissing() && probe.num_with_other_border == 0 && probe.num_with_tags == 0 &&
+      probe.num_with_aruco > 0) {
+    probe.seen_instead = "ArUco markers of " + probe.aruco_dictionary + " (a ChArUco board?) in " +
+                         std::to_string(probe.num_with_aruco) + " of " +
+                         std::to_string(probe.num_probed) + " images";
   }
   if (probe.TargetMissing() && probe.num_with_other_border == 0 && probe.num_with_tags > 0) {
     probe.seen_instead = "AprilTag tag36h11 markers (an AprilGrid?) in " +
@@ -282,6 +295,17 @@ void ThrowIfWrongTarget(const TargetProbe& probe, const TargetSet& targets,
     throw InputError(target_file, "tagBorderBits",
                      prefix + "; set tagBorderBits: " + bits + " in the target file (or pass "
                               "--tag-border " + bits + ")");
+  }
+  if (probe.num_with_aruco > 0 && probe.num_with_tags == 0) {
+    bool charuco = false;
+    for (const Board& b : targets.boards()) charuco = charuco || b.IsCharuco();
+    throw InputError(target_file, charuco ? "dictionary" : "target_type",
+                     prefix + (charuco ? "; set dictionary: " + probe.aruco_dictionary +
+                                             " (and check squaresX, squaresY)"
+                                       : "; describe the printed board: target_type: 'charuco' "
+                                         "with dictionary: " +
+                                             probe.aruco_dictionary +
+                                             ", squaresX, squaresY, squareLength, markerLength"));
   }
   // Tags of either border width on a target without AprilGrids (a checkerboard target).
   throw InputError(target_file, "target_type",

@@ -42,5 +42,24 @@ TEST_P(OwnedBoardStereo, ModelAWithinTheIssueTolerances) {
 INSTANTIATE_TEST_SUITE_P(Renders, OwnedBoardStereo,
                          ::testing::Values("stereo_charuco", "stereo_acircles"));
 
+// A target file that misdescribes a ChArUco board: exit 2 within the probe, naming the
+// dictionary the images show.
+TEST(OwnedBoards, WrongTargetForChArUcoImagesNamesTheDictionary) {
+  const std::string dir = testing::MakeTempDir("owned_wrong_target");
+  const std::string wrong_dictionary = dir + "/wrong_dictionary.yaml";
+  testing::WriteTextFile(wrong_dictionary,
+                         "target_type: 'charuco'\nsquaresX: 9\nsquaresY: 7\nsquareLength: 0.04\n"
+                         "markerLength: 0.03\ndictionary: DICT_6X6_250\n");
+  Outcome r = Calibrate({Rendered("stereo_charuco"), "--target", wrong_dictionary, "--out", dir + "/a"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'dictionary'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("set dictionary: DICT_4X4_50"), std::string::npos) << r.err;
+  r = Calibrate({Rendered("stereo_charuco"), "--target", TestImages("stereo_aprilgrid") + "/target.yaml",
+                 "--out", dir + "/b"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("target_type: 'charuco' with dictionary: DICT_4X4_50"), std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace rigcal

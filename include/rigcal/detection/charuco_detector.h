@@ -11,6 +11,7 @@
 // (so that no marker edge enters the fit) and reaches along the edges where it does not.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -49,5 +50,10 @@ class CharucoDetector {
   std::vector<Board> boards_;
   CharucoDetectorOptions options_;
 };
+
+// The first of OpenCV's dictionaries DICT_4X4_50, DICT_5X5_100, DICT_6X6_250, DICT_7X7_1000
+// and DICT_ARUCO_ORIGINAL of which `gray` (CV_8UC1) shows at least `min_markers` markers,
+// or "" (what a wrongly described ChArUco board's images show instead).
+std::string ArucoDictionaryInImage(const cv::Mat& gray, int min_markers = 4);
 
 }  // namespace rigcal

@@ -60,6 +60,10 @@ struct TargetProbe {
   int num_probed = 0;          // readable probe images
   int num_with_target = 0;     // probe images that show the target's boards
   int num_with_tags = 0;       // probe images with AprilTag markers (checked only when needed)
+  // Probe images with ArUco markers (checked only when neither target nor tags were seen),
+  // and the dictionary found in the first of them.
+  int num_with_aruco = 0;
+  std::string aruco_dictionary;
   // Probe images that show the target's AprilGrids with the other tag border width, and
   // that width (1 or 2; 0 when none does).
   int num_with_other_border = 0;
