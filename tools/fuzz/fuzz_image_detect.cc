@@ -1,7 +1,8 @@
 // The image-to-observations path on arbitrary file bytes: DecodeGrayImage
 // (what ReadGrayImage does with a file's bytes: cv::imdecode and the checks
-// around it), then BoardDetector::Detect. The first byte picks the target:
-// even an AprilGrid 6x6 (Kalibr), odd a 9x6 checkerboard. Nothing may throw
+// around it), then BoardDetector::Detect. The first byte picks the target, by its value
+// modulo 4: 0 an AprilGrid 6x6 (Kalibr), 1 a 9x6 checkerboard, 2 a 9x7 ChArUco board
+// (DICT_4X4_50), 3 an asymmetric 6x11 circle grid. Nothing may throw
 // (unreadable bytes are a `false` from DecodeGrayImage), and every
 // observation must satisfy observation.h's invariants.
 #include <cmath>
@@ -23,8 +24,8 @@ namespace {
 constexpr double kMaxPixels = 2e6;
 
 struct Detectors {
-  rigcal::TargetSet april, checker;
-  std::unique_ptr<rigcal::BoardDetector> april_detector, checker_detector;
+  std::vector<rigcal::TargetSet> targets;
+  std::vector<std::unique_ptr<rigcal::BoardDetector>> detectors;
 };
 
 Detectors& GetDetectors() {
@@ -34,14 +35,25 @@ Detectors& GetDetectors() {
     a.tag_rows = a.tag_cols = 6;
     a.tag_size = 0.088;
     a.tag_spacing = 0.3;
-    out->april = rigcal::TargetSet({rigcal::MakeAprilGrid(a)});
     rigcal::CheckerboardParams c;
     c.rows = 6;
     c.cols = 9;
-    out->checker = rigcal::TargetSet({rigcal::MakeCheckerboard(c)});
-    out->april_detector = std::make_unique<rigcal::BoardDetector>(out->april, rigcal::DetectorOptions());
-    out->checker_detector =
-        std::make_unique<rigcal::BoardDetector>(out->checker, rigcal::DetectorOptions());
+    rigcal::CharucoParams ch;
+    ch.squares_x = 9;
+    ch.squares_y = 7;
+    ch.dictionary = "DICT_4X4_50";
+    rigcal::CircleGridParams g;
+    g.rows = 11;
+    g.cols = 6;
+    g.spacing = 0.025;
+    g.asymmetric = true;
+    out->targets = {rigcal::TargetSet({rigcal::MakeAprilGrid(a)}),
+                    rigcal::TargetSet({rigcal::MakeCheckerboard(c)}),
+                    rigcal::TargetSet({rigcal::MakeCharucoBoard(ch)}),
+                    rigcal::TargetSet({rigcal::MakeCircleGrid(g)})};
+    for (const rigcal::TargetSet& t : out->targets) {
+      out->detectors.push_back(std::make_unique<rigcal::BoardDetector>(t, rigcal::DetectorOptions()));
+    }
     return out;
   }();
   return *d;
@@ -57,7 +69,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 2) return 0;
-  const bool april = (data[0] & 1) == 0;
+  const int which = data[0] % 4;
   const std::vector<unsigned char> bytes(data + 1, data + size);
   cv::Mat gray;
   std::string problem;
@@ -65,8 +77,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (static_cast<double>(gray.total()) > kMaxPixels) return 0;
   if (gray.type() != CV_8UC1) std::abort();
   Detectors& d = GetDetectors();
-  const rigcal::TargetSet& targets = april ? d.april : d.checker;
-  const rigcal::DetectionResult r = (april ? d.april_detector : d.checker_detector)->Detect(gray);
+  const rigcal::TargetSet& targets = d.targets[which];
+  const rigcal::DetectionResult r = d.detectors[which]->Detect(gray);
   if ((r.status == rigcal::DetectionStatus::kOk) != !r.boards.empty()) std::abort();
   for (const rigcal::BoardObservation& b : r.boards) {
     if (b.corners.empty()) std::abort();
