@@ -137,8 +137,9 @@ DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
   std::map<std::string, std::pair<std::vector<std::vector<cv::Point2f>>, std::vector<int>>> found;
   for (const Board& board : boards_) {
     const std::string& name = board.charuco().dictionary;
+    const bool searched = found.count(name) > 0;
     auto& [corners, ids] = found[name];
-    if (corners.empty() && ids.empty()) {
+    if (!searched) {
       const cv::Ptr<cv::aruco::Dictionary> dictionary =
           cv::aruco::getPredefinedDictionary(FindArucoDictionary(name)->opencv_id);
       const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
