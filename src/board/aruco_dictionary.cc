@@ -44,6 +44,12 @@ std::string ArucoDictionaryNames() {
   return names;
 }
 
+std::string ArucoDictionaryFamily(const std::string& name) {
+  RIGCAL_CHECK(FindArucoDictionary(name) != nullptr) << "unknown ArUco dictionary '" << name << "'";
+  if (name == "DICT_ARUCO_ORIGINAL") return name;
+  return name.substr(5, 3);  // "DICT_6X6_250" -> "6X6"
+}
+
 int ArucoDictionarySize(const std::string& name) { return Dictionary(name)->bytesList.rows; }
 
 int ArucoMarkerBitsPerSide(const std::string& name) { return Dictionary(name)->markerSize; }

@@ -428,7 +428,8 @@ TargetSet::TargetSet(std::vector<Board> boards) : boards_(std::move(boards)) {
                              "]; give every board a different id");
       }
       if (boards_[i].IsCharuco() && boards_[j].IsCharuco() &&
-          boards_[i].charuco().dictionary == boards_[j].charuco().dictionary) {
+          ArucoDictionaryFamily(boards_[i].charuco().dictionary) ==
+              ArucoDictionaryFamily(boards_[j].charuco().dictionary)) {
         const CharucoParams& a = boards_[i].charuco();
         const CharucoParams& b = boards_[j].charuco();
         if (a.marker_id_offset < b.marker_id_offset + b.NumMarkers() &&
@@ -437,7 +438,7 @@ TargetSet::TargetSet(std::vector<Board> boards) : boards_(std::move(boards)) {
                            "marker ids " + std::to_string(a.marker_id_offset) + ".." +
                                std::to_string(a.marker_id_offset + a.NumMarkers() - 1) +
                                " overlap those of targets[" + std::to_string(j) +
-                               "] in the same dictionary " + a.dictionary +
+                               "] (" + b.dictionary + " shares " + a.dictionary + "'s codes)" +
                                "; choose markerIdOffset so that the ranges are disjoint");
         }
       }

@@ -79,8 +79,10 @@ bool PredictCorner(const Board& board, const std::map<int, MarkerView>& views, i
       const auto it = views.find(marker);
       if (marker < 0 || it == views.end()) continue;
       const Eigen::Vector2d c = Apply(it->second.H, p);
-      predictions.push_back({c, Apply(it->second.H, p + Eigen::Vector2d(L, 0)) - c,
-                             Apply(it->second.H, p + Eigen::Vector2d(0, L)) - c});
+      const Eigen::Vector2d ex = Apply(it->second.H, p + Eigen::Vector2d(L, 0)) - c;
+      const Eigen::Vector2d ey = Apply(it->second.H, p + Eigen::Vector2d(0, L)) - c;
+      if (!c.allFinite() || !ex.allFinite() || !ey.allFinite()) continue;
+      predictions.push_back({c, ex, ey});
     }
   }
   if (predictions.empty()) return false;
@@ -144,10 +146,16 @@ DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
           cv::aruco::getPredefinedDictionary(FindArucoDictionary(name)->opencv_id);
       const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
       std::vector<std::vector<cv::Point2f>> rejected;
-      cv::aruco::detectMarkers(gray, dictionary, corners, ids, params, rejected);
-      for (const Board& b : boards_) {
-        if (b.charuco().dictionary != name) continue;
-        cv::aruco::refineDetectedMarkers(gray, OpenCvBoard(b), corners, ids, rejected);
+      try {
+        cv::aruco::detectMarkers(gray, dictionary, corners, ids, params, rejected);
+        for (const Board& b : boards_) {
+          if (b.charuco().dictionary != name) continue;
+          cv::aruco::refineDetectedMarkers(gray, OpenCvBoard(b), corners, ids, rejected);
+        }
+      } catch (const cv::Exception& e) {  // never seen; an image must not stop a dataset
+        corners.clear();
+        ids.clear();
+        result.warnings.push_back("ArUco marker detection failed: " + std::string(e.what()));
       }
     }
     const std::map<int, MarkerView> views = MarkerHomographies(board, corners, ids);
@@ -168,6 +176,7 @@ DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
         Eigen::Vector2d pixel, ex, ey;
         if (!PredictCorner(board, views, gx, gy, options_.max_prediction_disagreement, &pixel,
                            &ex, &ey)) {
+          ++failed;
           continue;
         }
         const CornerRefinementResult fit = RefineCorner(gray, pixel, ex, ey, ro);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include <Eigen/Dense>
@@ -17,10 +18,14 @@ namespace {
 using internal::Apply;
 using internal::Homography;
 
+constexpr int kMaxBlobsPerCircle = 4;
+
 // The permutations of circle ids under the symmetries of the square lattice (turns about
 // the grid's centre and mirrors) that map the board's circles onto themselves:
-// perm[k] = id of the circle where circle k lands.
+// perm[k] = id of the circle where circle k lands. The circles lie on the lattice of the
+// spacing s, so points are looked up by their coordinates in units of s / 2 (linear time).
 std::vector<std::vector<int>> GridSymmetries(const Board& board) {
+  const double half = 0.5 * board.circlegrid().spacing;
   std::vector<Eigen::Vector2d> points;
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
   for (const auto& [id, p] : board.corners()) {
@@ -28,7 +33,12 @@ std::vector<std::vector<int>> GridSymmetries(const Board& board) {
     center += p.head<2>();
   }
   center /= static_cast<double>(points.size());
-  const double tolerance = 1e-6 * board.circlegrid().spacing;
+  auto key = [&](const Eigen::Vector2d& q) {
+    return std::make_pair(std::llround(q.x() / half), std::llround(q.y() / half));
+  };
+  std::map<std::pair<long long, long long>, int> index;
+  for (size_t k = 0; k < points.size(); ++k) index[key(points[k])] = static_cast<int>(k);
+  const double tolerance = 1e-6 * half;
   std::vector<std::vector<int>> out;
   for (int mirror = 0; mirror < 2; ++mirror) {
     for (int turn = 0; turn < 4; ++turn) {
@@ -39,14 +49,9 @@ std::vector<std::vector<int>> GridSymmetries(const Board& board) {
         if (mirror) d.x() = -d.x();
         for (int t = 0; t < turn; ++t) d = Eigen::Vector2d(-d.y(), d.x());
         const Eigen::Vector2d q = center + d;
-        ok = false;
-        for (size_t j = 0; j < points.size(); ++j) {
-          if ((points[j] - q).norm() < tolerance) {
-            perm[k] = static_cast<int>(j);
-            ok = true;
-            break;
-          }
-        }
+        const auto it = index.find(key(q));
+        ok = it != index.end() && (points[it->second] - q).norm() < tolerance;
+        if (ok) perm[k] = it->second;
       }
       if (ok) out.push_back(perm);
     }
@@ -72,13 +77,14 @@ Eigen::Matrix2d AffineOf(const std::vector<Eigen::Vector2d>& board_points,
 // up is image up-ish: the affine map has a negative determinant in image coordinates).
 // Among several front-facing labellings, takes the one whose x axis points most to the
 // right and sets *ambiguous.
-bool LabelGrid(const Board& board, const std::vector<cv::Point2f>& centers,
-               std::vector<Eigen::Vector2d>* labelled, bool* ambiguous) {
+bool LabelGrid(const Board& board, const std::vector<std::vector<int>>& symmetries,
+               const std::vector<cv::Point2f>& centers, std::vector<Eigen::Vector2d>* labelled,
+               bool* ambiguous) {
   std::vector<Eigen::Vector2d> board_points;
   for (const auto& [id, p] : board.corners()) board_points.push_back(p.head<2>());
   int chosen_count = 0;
   double best_x = -2.0;
-  for (const std::vector<int>& perm : GridSymmetries(board)) {
+  for (const std::vector<int>& perm : symmetries) {
     std::vector<Eigen::Vector2d> pixels(centers.size());
     for (size_t k = 0; k < centers.size(); ++k) {
       pixels[perm[k]] = Eigen::Vector2d(centers[k].x, centers[k].y);
@@ -288,7 +294,10 @@ CircleGridDetector::CircleGridDetector(const TargetSet& targets,
     : options_(options) {
   options_.Check();
   for (const Board& b : targets.boards()) {
-    if (b.IsCircleGrid()) boards_.push_back(b);
+    if (b.IsCircleGrid()) {
+      boards_.push_back(b);
+      symmetries_.push_back(GridSymmetries(b));
+    }
   }
   RIGCAL_CHECK(!boards_.empty()) << "CircleGridDetector needs a circle grid";
 }
@@ -300,16 +309,34 @@ DetectionResult CircleGridDetector::Detect(const cv::Mat& gray) const {
   blob.minArea = 8.0f;
   blob.maxArea = static_cast<float>(0.05 * gray.total());
   blob.minDistBetweenBlobs = 3.0f;
-  const cv::Ptr<cv::FeatureDetector> blobs = cv::SimpleBlobDetector::create(blob);
-  for (const Board& board : boards_) {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::SimpleBlobDetector::create(blob)->detect(gray, keypoints);
+  std::vector<cv::Point2f> blobs;
+  for (const cv::KeyPoint& k : keypoints) blobs.push_back(k.pt);
+  for (size_t b = 0; b < boards_.size(); ++b) {
+    const Board& board = boards_[b];
     const CircleGridParams& p = board.circlegrid();
     std::vector<cv::Point2f> centers;
-    const int flags = p.asymmetric ? cv::CALIB_CB_ASYMMETRIC_GRID : cv::CALIB_CB_SYMMETRIC_GRID;
-    if (!cv::findCirclesGrid(gray, cv::Size(p.cols, p.rows), centers, flags, blobs)) continue;
+    if (static_cast<int>(blobs.size()) < board.NumCorners()) continue;
+    int flags = p.asymmetric ? cv::CALIB_CB_ASYMMETRIC_GRID : cv::CALIB_CB_SYMMETRIC_GRID;
+    // OpenCV's graph search grows steeply with the blobs that are not circles (3.5 s for a
+    // 6x11 grid among 570 blobs of noise, 320x240): with more than 4 blobs per circle, its
+    // clustering search instead (0.15 s there).
+    if (static_cast<int>(blobs.size()) > kMaxBlobsPerCircle * board.NumCorners()) {
+      flags |= cv::CALIB_CB_CLUSTERING;
+    }
+    bool found = false;
+    try {
+      found = cv::findCirclesGrid(blobs, cv::Size(p.cols, p.rows), centers, flags, nullptr);
+    } catch (const cv::Exception& e) {  // OpenCV asserts on some blob layouts
+      result.warnings.push_back(std::string("circlegrid ") + std::to_string(board.id()) +
+                                ": cv::findCirclesGrid failed: " + e.what());
+    }
+    if (!found) continue;
     if (static_cast<int>(centers.size()) != board.NumCorners()) continue;
     std::vector<Eigen::Vector2d> initial;
     bool ambiguous = false;
-    if (!LabelGrid(board, centers, &initial, &ambiguous)) continue;
+    if (!LabelGrid(board, symmetries_[b], centers, &initial, &ambiguous)) continue;
     BoardObservation obs;
     obs.board_id = board.id();
     obs.orientation_ambiguous = ambiguous;

@@ -377,7 +377,10 @@ CornerRefinementResult RefineCorner(const cv::Mat& gray, const Eigen::Vector2d& 
   RIGCAL_CHECK(gray.type() == CV_8UC1) << "RefineCorner needs an 8-bit grey image";
   CornerRefinementResult result;
   result.pixel = initial;
-  if (!initial.allFinite() || edge_dir1.norm() < 1e-9 || edge_dir2.norm() < 1e-9) return result;
+  if (!initial.allFinite() || !edge_dir1.allFinite() || !edge_dir2.allFinite() ||
+      edge_dir1.norm() < 1e-9 || edge_dir2.norm() < 1e-9) {
+    return result;
+  }
 
   Params p;
   p[0] = 0.0;

@@ -6,6 +6,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "rigcal/board/aruco_dictionary.h"
 #include "rigcal/detection/checkerboard_detector.h"
 #include "rigcal/util/error.h"
 #include "rigcal/util/option_names.h"
@@ -250,8 +251,17 @@ TargetProbe ProbeTarget(const Dataset& dataset, const TargetSet& targets,
                          "-bit tag borders in " + std::to_string(probe.num_with_other_border) +
                          " of " + std::to_string(probe.num_probed) + " images";
   }
+  // ArUco markers of a ChArUco target's own dictionary family say nothing about the target
+  // file's dictionary (the board may be too small or blurred in these images, or its squares
+  // miscounted): no verdict then.
+  bool own_family = false;
+  for (const Board& b : targets.boards()) {
+    own_family = own_family || (b.IsCharuco() && !probe.aruco_dictionary.empty() &&
+                                ArucoDictionaryFamily(b.charuco().dictionary) ==
+                                    ArucoDictionaryFamily(probe.aruco_dictionary));
+  }
   if (probe.TargetMissing() && probe.num_with_other_border == 0 && probe.num_with_tags == 0 &&
-      probe.num_with_aruco > 0) {
+      probe.num_with_aruco > 0 && !own_family) {
     probe.seen_instead = "ArUco markers of " + probe.aruco_dictionary + " (a ChArUco board?) in " +
                          std::to_string(probe.num_with_aruco) + " of " +
                          std::to_string(probe.num_probed) + " images";

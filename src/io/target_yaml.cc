@@ -112,6 +112,7 @@ class TargetEntry {
   }
 
   bool Has(const std::string& name) const { return found_.count(name) > 0; }
+  const std::string& SourceName() const { return source_; }
   bool Bool(const std::string& name) const {
     return yaml::ReadBool(found_.at(name).value, source_, FieldOf(name));
   }
@@ -222,6 +223,12 @@ Board ParseCircleGrid(const TargetEntry& target, int id) {
   if (target.Has("asymmetricGrid")) params.asymmetric = target.Bool("asymmetricGrid");
   if (target.Has("circleDiameterMeters")) {
     params.diameter = target.Double("circleDiameterMeters", "a positive number (metres)");
+    if (!(params.diameter > 0.0)) {
+      throw InputError(target.SourceName(), target.FieldOf("circleDiameterMeters"),
+                       "is " + FormatDouble(params.diameter) + target.LineOfKey("circleDiameterMeters") +
+                           "; expected a positive number of metres (or leave the key out for "
+                           "half the distance between neighbouring circles)");
+    }
     target.CheckPlausibleLength("circleDiameterMeters", params.diameter);
   }
   target.CheckPlausibleLength("spacingMeters", params.spacing);

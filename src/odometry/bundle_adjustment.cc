@@ -290,7 +290,7 @@ PoseCovariance ComputePoseCovariance(const Camera& camera, const Map& map,
   result.points = sum.points;
   const int dof = 2 * sum.observations - (6 * count + 3 * sum.points - 7);
   result.rms_px = std::sqrt(sum.squares / sum.observations);
-  result.frame_rms_px.assign(count, 0.0);
+  result.frame_rms_px.assign(count, -1.0);
   for (int l = 0; l < count; ++l) {
     if (sum.frame_observations[l] > 0) {
       result.frame_rms_px[l] = std::sqrt(sum.frame_squares[l] / sum.frame_observations[l]);

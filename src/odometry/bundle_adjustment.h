@@ -54,7 +54,7 @@ struct PoseCovariance {
   Eigen::MatrixXd clustered;
   double sigma_px = 0.0;      // pixel sigma of `independent`
   double rms_px = 0.0;        // RMS of the residuals used
-  std::vector<double> frame_rms_px;  // per frames[l]: RMS of its residuals (0 without any)
+  std::vector<double> frame_rms_px;  // per frames[l]: RMS of its residuals (-1 without any)
   int observations = 0;
   int points = 0;
 };

@@ -147,7 +147,8 @@ void BoardTexture::IndexDiscs() {
     largest = std::max(largest, d.radius);
   }
   disc_bucket_origin = lo;
-  disc_bucket_size = std::max(2.0 * largest, 1e-9);
+  // Buckets of a disc's diameter, at most 1000 along the larger side.
+  disc_bucket_size = std::max({2.0 * largest, 1e-3 * (hi - lo).maxCoeff(), 1e-12});
   disc_buckets_x = static_cast<int>(std::floor((hi.x() - lo.x()) / disc_bucket_size)) + 1;
   disc_buckets_y = static_cast<int>(std::floor((hi.y() - lo.y()) / disc_bucket_size)) + 1;
   disc_buckets.assign(static_cast<size_t>(disc_buckets_x) * disc_buckets_y, {});

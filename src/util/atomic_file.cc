@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -176,20 +177,44 @@ bool LinkTree(const fs::path& from, const fs::path& to, const std::set<std::stri
     const fs::path target = to / name;
     const fs::file_status st = fs::symlink_status(it->path(), ec);
     if (ec) return false;
+    // Registered for the signal cleanup before it exists, so that no moment leaves an
+    // entry the cleanup does not know (removing a path not yet made is harmless).
+    const bool folder = fs::is_directory(st) && !fs::is_symlink(st);
+    created->emplace_back(target.string(), RegisterCleanup(target.string(), folder));
     if (fs::is_symlink(st)) {
       const fs::path link = fs::read_symlink(it->path(), ec);
       if (ec || ::symlink(link.c_str(), target.c_str()) != 0) return false;
-      created->emplace_back(target.string(), RegisterCleanup(target.string()));
-    } else if (fs::is_directory(st)) {
+    } else if (folder) {
       if (::mkdir(target.c_str(), 0755) != 0) return false;
-      created->emplace_back(target.string(), RegisterCleanup(target.string(), true));
       if (!LinkTree(it->path(), target, skip, false, created)) return false;
     } else {
       if (::link(it->path().c_str(), target.c_str()) != 0) return false;
-      created->emplace_back(target.string(), RegisterCleanup(target.string()));
     }
   }
   return !ec;
+}
+
+// Makes a new folder `prefix` + 6 random characters, registered for the signal cleanup
+// before it exists (mkdtemp would leave a moment between making and registering it).
+// Returns its path, or "" (with `*handle` -1) when it cannot be made.
+std::string MakeStagingFolder(const std::string& prefix, int* handle) {
+  static const char kChars[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  uint64_t state = static_cast<uint64_t>(::getpid()) * 0x9e3779b97f4a7c15ULL ^
+                   static_cast<uint64_t>(reinterpret_cast<uintptr_t>(&prefix));
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string name = prefix;
+    for (int k = 0; k < 6; ++k) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL + static_cast<uint64_t>(attempt);
+      name += kChars[(state >> 33) % (sizeof(kChars) - 1)];
+    }
+    *handle = RegisterCleanup(name, true);
+    if (::mkdir(name.c_str(), 0700) == 0) return name;
+    const int error = errno;
+    UnregisterCleanup(*handle);
+    *handle = -1;
+    if (error != EEXIST) return "";
+  }
+  return "";
 }
 
 }  // namespace
@@ -203,9 +228,7 @@ bool CommitOutputSet(const std::string& dir,
   std::set<std::string> skip(remove.begin(), remove.end());
   for (const auto& f : files) skip.insert(f.first);
   // The staging folder beside `dir`, on the same file system unless `dir` is a mount point.
-  std::string tmpl = (parent / ("." + folder.filename().string() + ".rigcal-XXXXXX")).string();
-  std::vector<char> name(tmpl.begin(), tmpl.end());
-  name.push_back('\0');
+  const std::string prefix = (parent / ("." + folder.filename().string() + ".rigcal-")).string();
   std::vector<std::pair<std::string, int>> created;  // newest last
   const auto discard = [&]() {
     for (auto it = created.rbegin(); it != created.rend(); ++it) {
@@ -215,9 +238,10 @@ bool CommitOutputSet(const std::string& dir,
     created.clear();
   };
   bool swapped = false;
-  if (::mkdtemp(name.data()) != nullptr) {
-    const std::string staging(name.data());
-    created.emplace_back(staging, RegisterCleanup(staging, true));
+  int staging_handle = -1;
+  const std::string staging = MakeStagingFolder(prefix, &staging_handle);
+  if (!staging.empty()) {
+    created.emplace_back(staging, staging_handle);
     struct stat st;
     if (::stat(folder.c_str(), &st) == 0) ::chmod(staging.c_str(), st.st_mode & 07777);
     bool ok = LinkTree(folder, staging, skip, true, &created);
@@ -225,13 +249,9 @@ bool CommitOutputSet(const std::string& dir,
     std::string failed;
     for (size_t i = 0; ok && i < files.size(); ++i) {
       const std::string path = (fs::path(staging) / files[i].first).string();
+      created.emplace_back(path, RegisterCleanup(path));  // before it exists (see LinkTree)
       ok = WriteNewFile(path, files[i].second, &error);
-      if (ok) {
-        created.emplace_back(path, RegisterCleanup(path));
-      } else {
-        created.emplace_back(path, RegisterCleanup(path));  // may exist, partly written
-        failed = files[i].first;
-      }
+      if (!ok) failed = files[i].first;  // may exist, partly written: removed by discard()
     }
     if (!ok && !failed.empty() && (error == ENOSPC || error == EDQUOT || error == EFBIG)) {
       discard();
@@ -241,6 +261,15 @@ bool CommitOutputSet(const std::string& dir,
                            " folder");
     }
     if (ok) {
+      // After the exchange `staging` names the old folder. The cleanup then finds there the
+      // entries registered above (linked or replaced names) and these, which only the old
+      // folder has: the files the new set removes.
+      for (const std::string& r : remove) {
+        if (fs::exists(fs::symlink_status(folder / r, ec))) {
+          const std::string path = (fs::path(staging) / r).string();
+          created.emplace_back(path, RegisterCleanup(path));
+        }
+      }
       SyncFolder(staging);
       swapped = ::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, folder.c_str(),
                             RENAME_EXCHANGE) == 0;

@@ -88,6 +88,14 @@ TEST(CharucoBoard, BadParametersNameTheKey) {
   EXPECT_THROW(TargetSet({a, MakeCharucoBoard(p, 1)}), InputError);
   p.marker_id_offset = 3 + CharucoParams().NumMarkers();
   EXPECT_NO_THROW(TargetSet({a, MakeCharucoBoard(p, 1)}));
+  // OpenCV's DICT_6X6_250 is the first 250 codes of DICT_6X6_1000: the same ids clash.
+  p.marker_id_offset = 0;
+  p.dictionary = "DICT_6X6_1000";
+  EXPECT_THROW(TargetSet({a, MakeCharucoBoard(p, 1)}), InputError);
+  p.dictionary = "DICT_4X4_50";  // other codes: ids may repeat
+  EXPECT_NO_THROW(TargetSet({a, MakeCharucoBoard(p, 1)}));
+  EXPECT_EQ(ArucoDictionaryFamily("DICT_6X6_250"), ArucoDictionaryFamily("DICT_6X6_1000"));
+  EXPECT_NE(ArucoDictionaryFamily("DICT_6X6_250"), ArucoDictionaryFamily("DICT_ARUCO_ORIGINAL"));
 }
 
 TEST(CircleGrid, LayoutsAreKalibrsAndOpenCvs) {

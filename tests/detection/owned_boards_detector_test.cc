@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "detection_test_util.h"
 #include "rigcal/board/aruco_dictionary.h"
@@ -124,6 +125,32 @@ TEST(OwnedBoards, AsymmetricCircleGridOnRenderedStereoSetBeatsOpenCv) {
   EXPECT_LE(ours.Rms(), 0.008);     // measured 0.0065 px (RMS of the 2D error)
   EXPECT_LT(ours.Rms(), centroids.Rms());
   EXPECT_LT(ours.Rms(), 0.25 * opencv.Rms());
+}
+
+// Two-row grids and images of noise: no exception escapes (OpenCV's circle-grid finder asserts
+// on some small layouts), at most warnings.
+TEST(OwnedBoards, SmallGridsAndNoiseImagesNeverThrow) {
+  CircleGridParams p;
+  p.rows = 2;
+  p.cols = 3;
+  p.spacing = 0.03;
+  p.asymmetric = true;
+  CircleGridParams q = p;
+  q.asymmetric = false;
+  CharucoParams c;
+  c.squares_x = c.squares_y = 3;
+  c.dictionary = "DICT_4X4_50";
+  const TargetSet targets({MakeCircleGrid(p, 0), MakeCircleGrid(q, 1), MakeCharucoBoard(c, 2)});
+  const CircleGridDetector circles(targets, CircleGridDetectorOptions());
+  const CharucoDetector charuco(targets, CharucoDetectorOptions());
+  cv::Mat noise(240, 320, CV_8UC1);
+  cv::RNG rng(7);
+  for (int i = 0; i < 20; ++i) {
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    if (i % 2) cv::threshold(noise, noise, 200, 255, cv::THRESH_BINARY);  // sparse dark blobs
+    EXPECT_NO_THROW(circles.Detect(noise));
+    EXPECT_NO_THROW(charuco.Detect(noise));
+  }
 }
 
 // A symmetric grid turned in the image plane: the ids follow the board whatever the roll

@@ -227,6 +227,9 @@ TEST_F(TargetYamlTest, RejectsBadCharucoAndCircleGrids) {
               "asymmetricGrid: maybe\n",
               "asymmetricGrid", "");
   ExpectError("target_type: circles\n", "target_type", "'circlegrid'");
+  ExpectError("target_type: circlegrid\ntargetCols: 6\ntargetRows: 7\nspacingMeters: 0.02\n"
+              "circleDiameterMeters: -0.01\n",
+              "circleDiameterMeters", "positive");
 }
 
 TEST_F(TargetYamlTest, RejectsMissingKeys) {

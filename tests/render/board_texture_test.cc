@@ -188,6 +188,14 @@ TEST(BoardTextureTest, CircleGridDiscsAreTheCircles) {
   EXPECT_GT(texture.AlbedoAt(c.x() + 0.0071, c.y()), 0.5f);
   EXPECT_GT(texture.AlbedoAt(c.x() + 0.015, c.y() + 0.015), 0.5f);
   EXPECT_TRUE(texture.Contains(-0.007 - 0.029, 0.0));  // one nearest distance of margin
+  // Tiny discs far apart: the disc lookup stays at most 1000 buckets a side.
+  p.diameter = 1e-6;
+  const BoardTexture tiny = MakeBoardTexture(MakeCircleGrid(p), {});
+  EXPECT_LE(tiny.disc_buckets_x, 1001);
+  EXPECT_LE(tiny.disc_buckets_y, 1001);
+  const Eigen::Vector3d q = MakeCircleGrid(p).CornerPoint(5);
+  EXPECT_LT(tiny.AlbedoAt(q.x(), q.y()), 0.5f);
+  EXPECT_GT(tiny.AlbedoAt(q.x() + 1e-6, q.y()), 0.5f);
 }
 
 }  // namespace

@@ -22,6 +22,11 @@ const ArucoDictionaryInfo* FindArucoDictionary(const std::string& name);
 // "DICT_4X4_50, DICT_4X4_100, ..." for error messages.
 std::string ArucoDictionaryNames();
 
+// The id space a dictionary's markers belong to: OpenCV's DICT_NxN_50/100/250/1000 are the
+// first rows of one table per N (so DICT_6X6_250's marker 7 is DICT_6X6_1000's marker 7):
+// "4X4", "5X5", "6X6", "7X7"; DICT_ARUCO_ORIGINAL is its own. CheckError for an unknown name.
+std::string ArucoDictionaryFamily(const std::string& name);
+
 // Number of markers and data bits per side of a dictionary (CheckError for an unknown name).
 int ArucoDictionarySize(const std::string& name);
 int ArucoMarkerBitsPerSide(const std::string& name);

@@ -238,7 +238,8 @@ class TargetSet {
   TargetSet() = default;
   // Throws InputError (empty file; field "targets[i].id", "targets[i].tagIdOffset" or
   // "targets[i].markerIdOffset") when two boards share an id, two AprilGrids' tag id
-  // ranges overlap, or two ChArUco boards of one dictionary share marker ids.
+  // ranges overlap, or two ChArUco boards share marker ids (in one dictionary, or in two
+  // that share codes: ArucoDictionaryFamily).
   explicit TargetSet(std::vector<Board> boards);
 
   const std::vector<Board>& boards() const { return boards_; }

@@ -43,7 +43,8 @@ class CharucoDetector {
   // CheckError when `targets` holds no ChArUco board; InputError when options fail Check().
   CharucoDetector(const TargetSet& targets, const CharucoDetectorOptions& options);
   // `gray`: CV_8UC1 (CheckError otherwise). num_tags counts identified markers,
-  // num_tags_rejected markers whose corners failed (disagreement or fit).
+  // num_tags_rejected the corners beside an identified marker that were not reported (the
+  // markers beside them disagreed, or the fit failed). OpenCV exceptions become warnings.
   DetectionResult Detect(const cv::Mat& gray) const;
 
  private:

@@ -1,6 +1,8 @@
 // Circle grid detection (symmetric and asymmetric grids of dark circles on white).
 //
-// OpenCV's cv::findCirclesGrid finds and orders the grid; rigcal then
+// OpenCV's cv::findCirclesGrid finds and orders the grid, from blobs found once per image
+// (its clustering search when there are more than 4 blobs per circle: its default graph
+// search takes seconds among hundreds of blobs that are not circles); rigcal then
 //  - gives the circles ids that mean the same circle in every view (board.h): among the
 //    orderings the grid's symmetry allows, the one seen from the front of the board;
 //    grids that look the same after a half (or quarter) turn are flagged
@@ -47,6 +49,8 @@ class CircleGridDetector {
 
  private:
   std::vector<Board> boards_;
+  // Per board: the id permutations of its grid's symmetries (turns and mirrors).
+  std::vector<std::vector<std::vector<int>>> symmetries_;
   CircleGridDetectorOptions options_;
 };
 

@@ -238,7 +238,8 @@ struct VisualOdometryResult {
   // Features tracked from the previous frame, per frame (0 for the first and unreadable ones).
   std::vector<int> tracked_features;
   // RMS of each frame's reprojection residuals in the final adjustment (its inlier
-  // observations of good points), pixels, per frame; -1 where not localised.
+  // observations of good points), pixels, per frame; -1 where not localised (or localised
+  // without a residual in the final adjustment).
   std::vector<double> reprojection_rms_px;
   VoTrackStats stats;
   // Joint covariance of the localised frames' T_world_cam (6L x 6L, left

@@ -14,9 +14,9 @@
 //    the gaps at every tag corner, including the board's outer corners.
 //  - kAprilTag (AprilGrid): the standard tag36h11 layout that stock apriltag 3
 //    detects: 1-bit black border (a bit is tag_size / 8), no corner squares.
-//  - ChArUco: OpenCV 4.6's CharucoBoard::draw: black squares where column and row
-//    (from the bottom-left) have the same parity, and in every white square its
-//    marker centred, a one-bit black border around the dictionary's data bits.
+//  - ChArUco: OpenCV 4.6's CharucoBoard::draw: squares alternate from a black one at
+//    the top-left, and every white square holds its marker centred, a one-bit black
+//    border around the dictionary's data bits.
 //  - Circle grid: black discs of the grid's diameter on white (BoardTexture::discs).
 //  - Checkerboard (either flavour): squares of col_spacing x row_spacing whose
 //    corners are exactly the Board's inner corners; the square whose
