@@ -415,6 +415,19 @@ std::string Board::Description() const {
   return out.str();
 }
 
+int GridOrientationSymmetry(const Board& board) {
+  if (board.IsCheckerboard()) {
+    if ((board.Rows() + board.Cols()) % 2 != 0) return 1;
+    return board.Rows() == board.Cols() ? 4 : 2;
+  }
+  if (board.IsCircleGrid()) {
+    const CircleGridParams& p = board.circlegrid();
+    if (p.asymmetric) return p.rows % 2 == 0 ? 2 : 1;
+    return p.rows == p.cols ? 4 : 2;
+  }
+  return 1;
+}
+
 TargetSet::TargetSet(std::vector<Board> boards) : boards_(std::move(boards)) {
   const auto field = [](size_t i, const char* key) {
     return "targets[" + std::to_string(i) + "]." + key;

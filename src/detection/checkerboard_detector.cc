@@ -8,7 +8,6 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "rigcal/detection/circlegrid_detector.h"
 #include "rigcal/detection/corner_refinement.h"
 #include "rigcal/data/dataset.h"
 #include "rigcal/util/error.h"

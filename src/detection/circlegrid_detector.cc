@@ -264,19 +264,6 @@ bool LocalHomography(const Board& board, const std::vector<Eigen::Vector2d>& pix
 
 }  // namespace
 
-int GridOrientationSymmetry(const Board& board) {
-  if (board.IsCheckerboard()) {
-    if ((board.Rows() + board.Cols()) % 2 != 0) return 1;
-    return board.Rows() == board.Cols() ? 4 : 2;
-  }
-  if (board.IsCircleGrid()) {
-    const CircleGridParams& p = board.circlegrid();
-    if (p.asymmetric) return p.rows % 2 == 0 ? 2 : 1;
-    return p.rows == p.cols ? 4 : 2;
-  }
-  return 1;
-}
-
 void CircleGridDetectorOptions::Check() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0.0) || !std::isfinite(v)) {

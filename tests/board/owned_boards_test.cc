@@ -127,5 +127,21 @@ TEST(CircleGrid, LayoutsAreKalibrsAndOpenCvs) {
   }
 }
 
+// How many orderings of a grid look alike in one image (what the detectors flag as
+// orientation-ambiguous and fix across views).
+TEST(CircleGrid, OrientationSymmetryOfGrids) {
+  CircleGridParams p;
+  p.rows = 4;
+  p.cols = 5;
+  p.spacing = 0.03;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 2);
+  p.cols = 4;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 4);
+  p.asymmetric = true;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 2);
+  p.rows = 11;
+  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 1);
+}
+
 }  // namespace
 }  // namespace rigcal

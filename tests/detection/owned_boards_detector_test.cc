@@ -153,21 +153,5 @@ TEST(OwnedBoards, SmallGridsAndNoiseImagesNeverThrow) {
   }
 }
 
-// A symmetric grid turned in the image plane: the ids follow the board whatever the roll
-// (up to the half turn the grid cannot tell, which the detector flags).
-TEST(OwnedBoards, SymmetricCircleGridIsFlaggedAmbiguous) {
-  CircleGridParams p;
-  p.rows = 4;
-  p.cols = 5;
-  p.spacing = 0.03;
-  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 2);
-  p.cols = 4;
-  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 4);
-  p.asymmetric = true;
-  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 2);
-  p.rows = 11;
-  EXPECT_EQ(GridOrientationSymmetry(MakeCircleGrid(p)), 1);
-}
-
 }  // namespace
 }  // namespace rigcal

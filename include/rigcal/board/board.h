@@ -232,6 +232,12 @@ class Board {
   std::map<int, Eigen::Vector3d> corners_;
 };
 
+// Number of orderings of a grid board that look alike in one image: 1 (unique), 2 (half
+// turn) or 4 (quarter turns): checkerboards with rows + cols even (4 when square),
+// symmetric circle grids (4 when square), asymmetric circle grids with an even number of
+// rows. 1 for every other board (AprilGrid and ChArUco ids are printed on them).
+int GridOrientationSymmetry(const Board& board);
+
 // The boards of one calibration (Model B uses one board per camera).
 class TargetSet {
  public:

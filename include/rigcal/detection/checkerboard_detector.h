@@ -78,7 +78,7 @@ class CheckerboardDetector {
 };
 
 // True when the grid (checkerboard with rows + cols even, or a circle grid that
-// GridOrientationSymmetry says repeats under a turn) looks the same rotated, so
+// GridOrientationSymmetry (board.h) says repeats under a turn) looks the same rotated, so
 // that single images cannot fix its corner ids.
 bool CheckerboardOrientationAmbiguous(const Board& board);
 

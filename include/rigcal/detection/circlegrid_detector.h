@@ -6,7 +6,8 @@
 //  - gives the circles ids that mean the same circle in every view (board.h): among the
 //    orderings the grid's symmetry allows, the one seen from the front of the board;
 //    grids that look the same after a half (or quarter) turn are flagged
-//    orientation_ambiguous and fixed across views by ResolveCheckerboardOrientations;
+//    orientation_ambiguous (GridOrientationSymmetry, board.h) and fixed across views by
+//    ResolveCheckerboardOrientations;
 //  - measures each centre itself. OpenCV takes the centre of a thresholded blob. rigcal
 //    takes the centroid of the circle's darkness, 1 - I / B, over a region around it,
 //    B the local white level fitted on a ring outside the circle (so uneven lighting
@@ -53,11 +54,5 @@ class CircleGridDetector {
   std::vector<std::vector<std::vector<int>>> symmetries_;
   CircleGridDetectorOptions options_;
 };
-
-// Number of orderings of the grid that look alike in one image: 1 (unique), 2 (half
-// turn) or 4 (quarter turns): checkerboards with rows + cols even (4 when square),
-// symmetric circle grids (4 when square), asymmetric circle grids with an even number of
-// rows. 1 for every other board.
-int GridOrientationSymmetry(const Board& board);
 
 }  // namespace rigcal
