@@ -40,15 +40,11 @@ cv::Ptr<cv::aruco::CharucoBoard> OpenCvBoard(const Board& board) {
   return b;
 }
 
-struct MarkerView {
-  Homography H;  // board plane (metres) -> image
-};
-
-// Homographies of the identified markers of `board`, by marker id.
-std::map<int, MarkerView> MarkerHomographies(const Board& board,
+// Homographies (board plane, metres -> image) of the identified markers of `board`, by id.
+std::map<int, Homography> MarkerHomographies(const Board& board,
                                              const std::vector<std::vector<cv::Point2f>>& corners,
                                              const std::vector<int>& ids) {
-  std::map<int, MarkerView> views;
+  std::map<int, Homography> views;
   for (size_t i = 0; i < ids.size(); ++i) {
     int col = 0, row = 0;
     if (!board.CharucoMarkerSquare(ids[i], &col, &row) || views.count(ids[i])) continue;
@@ -58,8 +54,8 @@ std::map<int, MarkerView> MarkerHomographies(const Board& board,
       from.push_back(object[k].head<2>());
       to.emplace_back(corners[i][k].x, corners[i][k].y);
     }
-    MarkerView view;
-    if (internal::FitHomography(from, to, &view.H)) views[ids[i]] = view;
+    Homography H;
+    if (internal::FitHomography(from, to, &H)) views[ids[i]] = H;
   }
   return views;
 }
@@ -67,7 +63,7 @@ std::map<int, MarkerView> MarkerHomographies(const Board& board,
 // Predicted pixel of the inner corner at square-grid point (gx, gy) and the image vectors
 // to its neighbours along x and y, from the markers beside it. False when no marker
 // beside it was seen or two disagree.
-bool PredictCorner(const Board& board, const std::map<int, MarkerView>& views, int gx, int gy,
+bool PredictCorner(const Board& board, const std::map<int, Homography>& views, int gx, int gy,
                    double max_disagreement, Eigen::Vector2d* pixel, Eigen::Vector2d* ex,
                    Eigen::Vector2d* ey) {
   const double L = board.charuco().square_length;
@@ -78,9 +74,9 @@ bool PredictCorner(const Board& board, const std::map<int, MarkerView>& views, i
       const int marker = board.CharucoMarkerAt(gx + dx, gy + dy);
       const auto it = views.find(marker);
       if (marker < 0 || it == views.end()) continue;
-      const Eigen::Vector2d c = Apply(it->second.H, p);
-      const Eigen::Vector2d ex = Apply(it->second.H, p + Eigen::Vector2d(L, 0)) - c;
-      const Eigen::Vector2d ey = Apply(it->second.H, p + Eigen::Vector2d(0, L)) - c;
+      const Eigen::Vector2d c = Apply(it->second, p);
+      const Eigen::Vector2d ex = Apply(it->second, p + Eigen::Vector2d(L, 0)) - c;
+      const Eigen::Vector2d ey = Apply(it->second, p + Eigen::Vector2d(0, L)) - c;
       if (!c.allFinite() || !ex.allFinite() || !ey.allFinite()) continue;
       predictions.push_back({c, ex, ey});
     }
@@ -114,7 +110,11 @@ CharucoDetector::CharucoDetector(const TargetSet& targets, const CharucoDetector
     : options_(options) {
   options_.Check();
   for (const Board& b : targets.boards()) {
-    if (b.IsCharuco()) boards_.push_back(b);
+    if (!b.IsCharuco()) continue;
+    boards_.push_back(b);
+    opencv_boards_.push_back(OpenCvBoard(b));
+    dictionaries_.push_back(
+        cv::aruco::getPredefinedDictionary(FindArucoDictionary(b.charuco().dictionary)->opencv_id));
   }
   RIGCAL_CHECK(!boards_.empty()) << "CharucoDetector needs a ChArUco board";
 }
@@ -137,20 +137,19 @@ DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
   DetectionResult result;
   // One marker search per dictionary, shared by its boards.
   std::map<std::string, std::pair<std::vector<std::vector<cv::Point2f>>, std::vector<int>>> found;
-  for (const Board& board : boards_) {
+  for (size_t i = 0; i < boards_.size(); ++i) {
+    const Board& board = boards_[i];
     const std::string& name = board.charuco().dictionary;
     const bool searched = found.count(name) > 0;
     auto& [corners, ids] = found[name];
     if (!searched) {
-      const cv::Ptr<cv::aruco::Dictionary> dictionary =
-          cv::aruco::getPredefinedDictionary(FindArucoDictionary(name)->opencv_id);
       const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
       std::vector<std::vector<cv::Point2f>> rejected;
       try {
-        cv::aruco::detectMarkers(gray, dictionary, corners, ids, params, rejected);
-        for (const Board& b : boards_) {
-          if (b.charuco().dictionary != name) continue;
-          cv::aruco::refineDetectedMarkers(gray, OpenCvBoard(b), corners, ids, rejected);
+        cv::aruco::detectMarkers(gray, dictionaries_[i], corners, ids, params, rejected);
+        for (size_t j = 0; j < boards_.size(); ++j) {
+          if (boards_[j].charuco().dictionary != name) continue;
+          cv::aruco::refineDetectedMarkers(gray, opencv_boards_[j], corners, ids, rejected);
         }
       } catch (const cv::Exception& e) {  // never seen; an image must not stop a dataset
         corners.clear();
@@ -158,7 +157,7 @@ DetectionResult CharucoDetector::Detect(const cv::Mat& gray) const {
         result.warnings.push_back("ArUco marker detection failed: " + std::string(e.what()));
       }
     }
-    const std::map<int, MarkerView> views = MarkerHomographies(board, corners, ids);
+    const std::map<int, Homography> views = MarkerHomographies(board, corners, ids);
     if (views.empty()) continue;
     const CharucoParams& p = board.charuco();
     CornerRefinementOptions ro;

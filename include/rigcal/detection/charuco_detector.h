@@ -16,6 +16,11 @@
 
 #include <opencv2/core/mat.hpp>
 
+namespace cv::aruco {
+class CharucoBoard;
+class Dictionary;
+}  // namespace cv::aruco
+
 #include "rigcal/board/board.h"
 #include "rigcal/data/observation.h"
 
@@ -49,6 +54,9 @@ class CharucoDetector {
 
  private:
   std::vector<Board> boards_;
+  // Per board, made once: OpenCV's model of it (for refineDetectedMarkers) and its dictionary.
+  std::vector<cv::Ptr<cv::aruco::CharucoBoard>> opencv_boards_;
+  std::vector<cv::Ptr<cv::aruco::Dictionary>> dictionaries_;
   CharucoDetectorOptions options_;
 };
 
