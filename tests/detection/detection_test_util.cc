@@ -5,6 +5,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/aruco/charuco.hpp>
+
+#include "rigcal/board/aruco_dictionary.h"
+
 namespace rigcal::testing {
 
 std::string TestImagesDir(const std::string& name) {
@@ -91,6 +95,29 @@ MatchStats Match(const TargetSet& targets, const std::map<int, Eigen::Vector2d>&
     m.sum_sq += e * e;
   }
   return m;
+}
+
+std::map<int, Eigen::Vector2d> OpenCvCharucoCorners(const Board& board, const cv::Mat& gray,
+                                                    bool unshift) {
+  const CharucoParams& p = board.charuco();
+  const cv::Ptr<cv::aruco::Dictionary> dictionary =
+      cv::aruco::getPredefinedDictionary(FindArucoDictionary(p.dictionary)->opencv_id);
+  const cv::Ptr<cv::aruco::CharucoBoard> cv_board = cv::aruco::CharucoBoard::create(
+      p.squares_x, p.squares_y, static_cast<float>(p.square_length),
+      static_cast<float>(p.marker_length), dictionary);
+  std::vector<std::vector<cv::Point2f>> marker_corners;
+  std::vector<int> marker_ids;
+  cv::aruco::detectMarkers(gray, dictionary, marker_corners, marker_ids);
+  std::map<int, Eigen::Vector2d> out;
+  if (marker_ids.empty()) return out;
+  std::vector<cv::Point2f> corners;
+  std::vector<int> ids;
+  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, cv_board, corners, ids);
+  const double shift = unshift ? 0.5 : 0.0;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    out[ids[i]] = Eigen::Vector2d(corners[i].x - shift, corners[i].y - shift);
+  }
+  return out;
 }
 
 }  // namespace rigcal::testing

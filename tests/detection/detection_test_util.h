@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
 
 #include "rigcal/board/board.h"
 #include "rigcal/data/observation.h"
@@ -41,5 +42,14 @@ struct MatchStats {
 // all its corners are.
 MatchStats Match(const TargetSet& targets, const std::map<int, Eigen::Vector2d>& truth,
                  const DetectionResult& result);
+
+// OpenCV's own ChArUco corners of `board` in `gray`, by corner id (the same ids as rigcal's):
+// cv::aruco::detectMarkers, then interpolateCornersCharuco (local homographies and
+// cornerSubPix; no camera model). OpenCV 4.6 shifts its refined corners by +0.5 px in x
+// and y (it moves the start of cornerSubPix by -0.5 px and the result back by +0.5;
+// opencv_contrib #3024, undone upstream in opencv #28380): `unshift` takes that half pixel
+// off again.
+std::map<int, Eigen::Vector2d> OpenCvCharucoCorners(const Board& board, const cv::Mat& gray,
+                                                    bool unshift);
 
 }  // namespace rigcal::testing

@@ -6,12 +6,10 @@
 #include <map>
 
 #include <gtest/gtest.h>
-#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "detection_test_util.h"
-#include "rigcal/board/aruco_dictionary.h"
 #include "rigcal/detection/charuco_detector.h"
 #include "rigcal/detection/circlegrid_detector.h"
 #include "rigcal/io/target_yaml.h"
@@ -42,36 +40,18 @@ testing::MatchStats MatchSet(const std::string& dir, const TargetSet& targets, D
   return stats;
 }
 
-// OpenCV's ChArUco corners: detectMarkers, then interpolateCornersCharuco (local
-// homographies and cornerSubPix; no camera model), ids as rigcal's (the same board).
-// OpenCV 4.6 shifts its refined corners by +0.5 px in x and y (it moves the start of
-// cornerSubPix by -0.5 px and the result back by +0.5; opencv_contrib #3024, undone
-// upstream in opencv #28380): `unshift` takes that half pixel off again.
+// OpenCV's ChArUco corners (testing::OpenCvCharucoCorners) as a detection result.
 DetectionResult OpenCvCharuco(const Board& board, const cv::Mat& gray, bool unshift) {
-  const CharucoParams& p = board.charuco();
-  const cv::Ptr<cv::aruco::Dictionary> dictionary =
-      cv::aruco::getPredefinedDictionary(FindArucoDictionary(p.dictionary)->opencv_id);
-  const cv::Ptr<cv::aruco::CharucoBoard> cv_board = cv::aruco::CharucoBoard::create(
-      p.squares_x, p.squares_y, static_cast<float>(p.square_length),
-      static_cast<float>(p.marker_length), dictionary);
-  std::vector<std::vector<cv::Point2f>> marker_corners;
-  std::vector<int> marker_ids;
-  cv::aruco::detectMarkers(gray, dictionary, marker_corners, marker_ids);
   DetectionResult result;
-  if (marker_ids.empty()) return result;
-  std::vector<cv::Point2f> corners;
-  std::vector<int> ids;
-  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, cv_board, corners, ids);
   BoardObservation obs;
   obs.board_id = board.id();
-  for (size_t i = 0; i < ids.size(); ++i) {
+  for (const auto& [id, pixel] : testing::OpenCvCharucoCorners(board, gray, unshift)) {
     CornerObservation c;
-    c.corner_id = ids[i];
-    c.pixel = Eigen::Vector2d(corners[i].x, corners[i].y);
-    if (unshift) c.pixel -= Eigen::Vector2d(0.5, 0.5);
+    c.corner_id = id;
+    c.pixel = pixel;
     obs.corners.push_back(c);
   }
-  result.boards.push_back(obs);
+  if (!obs.corners.empty()) result.boards.push_back(obs);
   return result;
 }
 

@@ -10,11 +10,12 @@ set_target_properties(bench_estimators PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PRO
 # findChessboardCornersSB on rendered images (tests/detection's renderer).
 add_executable(bench_detection
   ${PROJECT_SOURCE_DIR}/tools/bench/bench_detection.cc
-  ${PROJECT_SOURCE_DIR}/tests/detection/synthetic_board.cc)
+  ${PROJECT_SOURCE_DIR}/tests/detection/synthetic_board.cc
+  ${PROJECT_SOURCE_DIR}/tests/detection/detection_test_util.cc)
 target_include_directories(bench_detection PRIVATE ${PROJECT_SOURCE_DIR}/tests/detection)
 target_link_libraries(bench_detection PRIVATE rigcal_detection rigcal_render apriltag::apriltag ${OpenCV_LIBS})
 target_compile_definitions(bench_detection PRIVATE RIGCAL_SHARED_DATA_DIR="${RIGCAL_SHARED_DATA_DIR}"
-  RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  RIGCAL_TEST_IMAGES_DIR="${RIGCAL_TEST_IMAGES_DIR}" RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rigcal_set_warnings(bench_detection)
 set_target_properties(bench_detection PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

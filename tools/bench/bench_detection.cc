@@ -50,19 +50,18 @@
 #include <unistd.h>
 
 #include <opencv2/aruco.hpp>
-#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "rigcal/board/aruco_dictionary.h"
 #include "rigcal/detection/aprilgrid_detector.h"
 #include "rigcal/detection/charuco_detector.h"
 #include "rigcal/detection/checkerboard_detector.h"
 #include "rigcal/detection/circlegrid_detector.h"
 #include "rigcal/render/render_dataset.h"
 #include "rigcal/util/random.h"
+#include "detection_test_util.h"
 #include "synthetic_board.h"
 
 namespace {
@@ -291,28 +290,16 @@ Corners OrderLike(const std::vector<cv::Point2f>& pts, int cols, int rows, const
   return best;
 }
 
-// The images of a scene rendered by the product's renderer, with the truth of camera 0
-// and 1 (every board corner on the image counts as expected).
+// The images of a scene rendered by the product's renderer, with their truth (every board
+// corner on the image counts as expected).
 std::vector<Image> RenderScene(const std::string& scene_path, const std::string& out_dir) {
   const rigcal::Scene scene = rigcal::ReadSceneYaml(scene_path);
   rigcal::RenderOptions options;
   options.overwrite = true;
   rigcal::RenderDataset(scene, options, out_dir);
-  std::map<std::pair<std::string, int>, Corners> truth;
-  std::FILE* f = std::fopen((out_dir + "/groundtruth/corners.csv").c_str(), "r");
-  char line[512];
-  while (f != nullptr && std::fgets(line, sizeof line, f) != nullptr) {
-    if (line[0] == '#') continue;
-    char stamp[64];
-    int cam = 0, board = 0, id = 0;
-    double u = 0, v = 0;
-    if (std::sscanf(line, "%63[^,],%d,%d,%d,%lf,%lf", stamp, &cam, &board, &id, &u, &v) == 6) {
-      truth[{stamp, cam}][id] = Eigen::Vector2d(u, v);
-    }
-  }
-  if (f != nullptr) std::fclose(f);
   std::vector<Image> images;
-  for (const auto& [key, corners] : truth) {
+  for (const auto& [key, corners] :
+       rigcal::testing::ReadCornerTruth(out_dir + "/groundtruth/corners.csv")) {
     Image im;
     im.gray = cv::imread(out_dir + "/cam" + std::to_string(key.second) + "/" + key.first + ".png",
                          cv::IMREAD_GRAYSCALE);
@@ -320,27 +307,6 @@ std::vector<Image> RenderScene(const std::string& scene_path, const std::string&
     if (!im.gray.empty()) images.push_back(std::move(im));
   }
   return images;
-}
-
-Corners OpenCvCharuco(const Board& board, const cv::Mat& gray, bool unshift) {
-  const rigcal::CharucoParams& p = board.charuco();
-  const auto dict = cv::aruco::getPredefinedDictionary(rigcal::FindArucoDictionary(p.dictionary)->opencv_id);
-  const auto cv_board = cv::aruco::CharucoBoard::create(p.squares_x, p.squares_y,
-                                                         static_cast<float>(p.square_length),
-                                                         static_cast<float>(p.marker_length), dict);
-  std::vector<std::vector<cv::Point2f>> quads;
-  std::vector<int> ids;
-  cv::aruco::detectMarkers(gray, dict, quads, ids);
-  Corners out;
-  if (ids.empty()) return out;
-  std::vector<cv::Point2f> corners;
-  std::vector<int> corner_ids;
-  cv::aruco::interpolateCornersCharuco(quads, ids, gray, cv_board, corners, corner_ids);
-  const double shift = unshift ? 0.5 : 0.0;
-  for (size_t i = 0; i < corner_ids.size(); ++i) {
-    out[corner_ids[i]] = Eigen::Vector2d(corners[i].x - shift, corners[i].y - shift);
-  }
-  return out;
 }
 
 void RunOwnedBoards(const std::string& scenes_dir) {
@@ -360,9 +326,9 @@ void RunOwnedBoards(const std::string& scenes_dir) {
     std::printf("ChArUco 9x7 DICT_4X4_50, 640x480, %zu rendered images\n", images.size());
     RunSet({{"rigcal CharucoDetector", [&](const cv::Mat& g) { return ToCorners(detector.Detect(g)); }},
             {"OpenCV detectMarkers + interpolateCorners",
-             [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g, false); }},
+             [&](const cv::Mat& g) { return rigcal::testing::OpenCvCharucoCorners(targets.board(0), g, false); }},
             {"  the same less OpenCV 4.6's +0.5 px shift",
-             [&](const cv::Mat& g) { return OpenCvCharuco(targets.board(0), g, true); }}},
+             [&](const cv::Mat& g) { return rigcal::testing::OpenCvCharucoCorners(targets.board(0), g, true); }}},
            images);
   }
   {
