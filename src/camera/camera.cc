@@ -3,13 +3,24 @@
 #include <ceres/jet.h>
 
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <sstream>
 
 namespace rigcal {
 namespace {
 
-constexpr const char* kAcceptedCliNames = "pinhole-radtan, pinhole-equi, pinhole-equidistant";
+constexpr CameraModelId kAllModels[] = {
+    CameraModelId::kPinholeRadtan, CameraModelId::kPinholeRadtan5,
+    CameraModelId::kPinholeRational, CameraModelId::kPinholeEquidistant,
+    CameraModelId::kOmniRadtan, CameraModelId::kOmni,
+    CameraModelId::kDoubleSphere, CameraModelId::kExtendedUnified};
 
+std::string AcceptedCliNames() {
+  std::string names;
+  for (CameraModelId id : kAllModels) names += (names.empty() ? "" : ", ") + CameraModelName(id);
+  return names + " (pinhole-equidistant is pinhole-equi)";
+}
 
 std::string ToString(double value) {
   std::ostringstream out;
@@ -49,6 +60,40 @@ bool ProjectWithJacobians(const std::vector<double>& params, const Eigen::Vector
 
 }  // namespace
 
+std::vector<CameraModelId> AllCameraModels() {
+  return std::vector<CameraModelId>(std::begin(kAllModels), std::end(kAllModels));
+}
+
+bool CameraModelIsPinhole(CameraModelId model_id) {
+  return VisitCameraModel(model_id, [](auto model) { return decltype(model)::kIsPinhole; });
+}
+
+void CameraModelBounds(CameraModelId model_id, std::vector<double>* lower,
+                       std::vector<double>* upper) {
+  const int n = CameraModelNumParams(model_id);
+  lower->assign(n, -std::numeric_limits<double>::infinity());
+  upper->assign(n, std::numeric_limits<double>::infinity());
+  switch (model_id) {
+    case CameraModelId::kOmniRadtan:
+    case CameraModelId::kOmni:
+      (*lower)[4] = 0.0;  // xi
+      break;
+    case CameraModelId::kDoubleSphere:
+      (*lower)[4] = -0.999;  // xi
+      (*upper)[4] = 0.999;
+      (*lower)[5] = 0.0;  // alpha
+      (*upper)[5] = 1.0;
+      break;
+    case CameraModelId::kExtendedUnified:
+      (*lower)[4] = 0.0;  // alpha
+      (*upper)[4] = 1.0;
+      (*lower)[5] = 1e-6;  // beta
+      break;
+    default:
+      break;
+  }
+}
+
 int CameraModelNumParams(CameraModelId model_id) {
   return VisitCameraModel(model_id, [](auto model) { return decltype(model)::kNumParams; });
 }
@@ -72,38 +117,82 @@ std::string CameraModelName(CameraModelId model_id) {
   return VisitCameraModel(model_id, [](auto model) { return std::string(decltype(model)::kName); });
 }
 
+std::string KalibrCameraModelName(CameraModelId model_id) {
+  switch (model_id) {
+    case CameraModelId::kOmniRadtan:
+    case CameraModelId::kOmni:
+      return "omni";
+    case CameraModelId::kDoubleSphere:
+      return "ds";
+    case CameraModelId::kExtendedUnified:
+      return "eucm";
+    default:
+      return "pinhole";
+  }
+}
+
 std::string KalibrDistortionModelName(CameraModelId model_id) {
   switch (model_id) {
-    case CameraModelId::kPinholeRadtan:
-      return "radtan";
     case CameraModelId::kPinholeEquidistant:
       return "equidistant";
+    case CameraModelId::kOmni:
+    case CameraModelId::kDoubleSphere:
+    case CameraModelId::kExtendedUnified:
+      return "none";
+    default:
+      return "radtan";
   }
-  RIGCAL_CHECK(false) << "unknown CameraModelId " << static_cast<int>(model_id);
-  return "";
+}
+
+int KalibrLeadingParams(CameraModelId model_id) {
+  switch (model_id) {
+    case CameraModelId::kOmniRadtan:
+    case CameraModelId::kOmni:
+      return 1;  // xi
+    case CameraModelId::kDoubleSphere:
+    case CameraModelId::kExtendedUnified:
+      return 2;  // xi, alpha / alpha, beta
+    default:
+      return 0;
+  }
 }
 
 CameraModelId ParseCameraModelName(const std::string& name, const std::string& file,
                                    const std::string& field) {
-  if (name == "pinhole-radtan") return CameraModelId::kPinholeRadtan;
-  if (name == "pinhole-equi" || name == "pinhole-equidistant") {
-    return CameraModelId::kPinholeEquidistant;
+  for (CameraModelId id : kAllModels) {
+    if (name == CameraModelName(id)) return id;
   }
+  if (name == "pinhole-equidistant") return CameraModelId::kPinholeEquidistant;
   throw InputError(file, field,
-                   "unknown camera model '" + name + "'; accepted: " + kAcceptedCliNames);
+                   "unknown camera model '" + name + "'; accepted: " + AcceptedCliNames());
 }
 
 CameraModelId ParseKalibrCameraModel(const std::string& camera_model,
                                      const std::string& distortion_model, const std::string& file) {
-  if (camera_model != "pinhole") {
+  static const char* kPairs =
+      "pinhole with radtan, equidistant or none; omni with radtan or none; ds with none; eucm "
+      "with none";
+  if (camera_model == "pinhole") {
+    if (distortion_model == "radtan" || distortion_model == "none") {
+      return CameraModelId::kPinholeRadtan;
+    }
+    if (distortion_model == "equidistant") return CameraModelId::kPinholeEquidistant;
+  } else if (camera_model == "omni") {
+    if (distortion_model == "radtan") return CameraModelId::kOmniRadtan;
+    if (distortion_model == "none") return CameraModelId::kOmni;
+  } else if (camera_model == "ds" || camera_model == "eucm") {
+    if (distortion_model == "none") {
+      return camera_model == "ds" ? CameraModelId::kDoubleSphere
+                                  : CameraModelId::kExtendedUnified;
+    }
+  } else {
     throw InputError(file, "camera_model",
-                     "unsupported camera_model '" + camera_model + "'; accepted: pinhole");
+                     "unsupported camera_model '" + camera_model +
+                         "'; accepted: pinhole, omni, ds, eucm (" + kPairs + ")");
   }
-  if (distortion_model == "radtan") return CameraModelId::kPinholeRadtan;
-  if (distortion_model == "equidistant") return CameraModelId::kPinholeEquidistant;
-  throw InputError(
-      file, "distortion_model",
-      "unsupported distortion_model '" + distortion_model + "'; accepted: radtan, equidistant");
+  throw InputError(file, "distortion_model",
+                   "unsupported distortion_model '" + distortion_model + "' for camera_model " +
+                       camera_model + "; accepted: " + kPairs);
 }
 
 void Camera::Check(const std::string& file) const {
@@ -129,6 +218,16 @@ void Camera::Check(const std::string& file) const {
     if (!(params[i] > 0.0)) {
       throw InputError(file, names[i],
                        "focal length must be positive (pixels), got " + ToString(params[i]));
+    }
+  }
+  std::vector<double> lower, upper;
+  CameraModelBounds(model_id, &lower, &upper);
+  for (int i = 4; i < num_params; ++i) {
+    if (params[i] < lower[i] || params[i] > upper[i]) {
+      throw InputError(file, names[i],
+                       "is " + ToString(params[i]) + "; " + CameraModelName(model_id) +
+                           " accepts " + names[i] + " in [" + ToString(lower[i]) + ", " +
+                           ToString(upper[i]) + "]");
     }
   }
 }
@@ -170,7 +269,18 @@ bool Camera::UnprojectToNormalized(const Eigen::Vector2d& pixel,
   const double distorted[2] = {(pixel[0] - params[2]) / params[0],
                                (pixel[1] - params[3]) / params[1]};
   return VisitCameraModel(model_id, [&](auto model) {
-    return decltype(model)::Undistort(params.data(), distorted, normalized->data());
+    using Model = decltype(model);
+    if constexpr (Model::kIsPinhole) {
+      return Model::Undistort(params.data(), distorted, normalized->data());
+    } else {
+      // Wide-angle models: through the ray; rays at or beyond 90 degrees off
+      // axis have no point on z = 1.
+      double ray[3];
+      if (!Model::Unproject(params.data(), pixel.data(), ray) || !(ray[2] > 1e-9)) return false;
+      (*normalized)[0] = ray[0] / ray[2];
+      (*normalized)[1] = ray[1] / ray[2];
+      return true;
+    }
   });
 }
 

@@ -6,6 +6,8 @@ namespace rigcal {
 
 OpenCvIntrinsics ToOpenCv(const Camera& camera) {
   RIGCAL_CHECK_EQ(static_cast<int>(camera.params.size()), CameraModelNumParams(camera.model_id));
+  RIGCAL_CHECK(CameraModelIsPinhole(camera.model_id))
+      << CameraModelName(camera.model_id) << " has no OpenCV (pinhole or fisheye) form";
   OpenCvIntrinsics out;
   out.camera_matrix =
       cv::Matx33d(camera.fx(), 0.0, camera.cx(), 0.0, camera.fy(), camera.cy(), 0.0, 0.0, 1.0);
@@ -35,22 +37,25 @@ Camera FromOpenCv(CameraModelId model_id, int width, int height, const cv::Matx3
   dist_coeffs.reshape(1, 1).convertTo(coeffs, CV_64F);
   const int n = coeffs.cols;
   const std::string name = CameraModelName(model_id);
+  if (!CameraModelIsPinhole(model_id)) {
+    throw InputError(file, "dist_coeffs", name + " has no OpenCV (pinhole or fisheye) form");
+  }
+  const int wanted = CameraModelNumParams(model_id) - 4;
   if (model_id == CameraModelId::kPinholeEquidistant && n != 4) {
     throw InputError(file, "dist_coeffs",
                      name + " expects 4 coefficients (k1, k2, k3, k4), got " + std::to_string(n));
   }
-  if (model_id == CameraModelId::kPinholeRadtan) {
+  if (model_id != CameraModelId::kPinholeEquidistant) {
     if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14) {
       throw InputError(file, "dist_coeffs",
-                       name +
-                           " expects 4 coefficients (k1, k2, p1, p2) or OpenCV's 5, 8, 12 or "
-                           "14 with the extra ones zero, got " +
+                       name + " expects OpenCV's 4, 5, 8, 12 or 14 coefficients, got " +
                            std::to_string(n));
     }
-    for (int i = 4; i < n; ++i) {
+    for (int i = wanted; i < n; ++i) {
       if (coeffs.at<double>(i) != 0.0) {
         throw InputError(file, "dist_coeffs",
-                         name + " has only k1, k2, p1, p2; coefficient " + std::to_string(i) +
+                         name + " has only " + CameraModelParamsInfo(model_id).substr(16) +
+                             "; coefficient " + std::to_string(i) +
                              " (0-based, OpenCV order) must be 0, got " +
                              std::to_string(coeffs.at<double>(i)));
       }
@@ -61,7 +66,7 @@ Camera FromOpenCv(CameraModelId model_id, int width, int height, const cv::Matx3
   camera.width = width;
   camera.height = height;
   camera.params = {k(0, 0), k(1, 1), k(0, 2), k(1, 2)};
-  for (int i = 0; i < 4; ++i) camera.params.push_back(coeffs.at<double>(i));
+  for (int i = 0; i < wanted; ++i) camera.params.push_back(i < n ? coeffs.at<double>(i) : 0.0);
   camera.Check(file);
   return camera;
 }

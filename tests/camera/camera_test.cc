@@ -204,33 +204,38 @@ TEST(CameraModelName, RejectsUnknownCliNames) {
     } catch (const InputError& error) {
       EXPECT_EQ(std::string(error.what()),
                 "'--models': unknown camera model '" + name +
-                    "'; accepted: pinhole-radtan, pinhole-equi, pinhole-equidistant");
+                    "'; accepted: pinhole-radtan, pinhole-radtan5, pinhole-rational, "
+                    "pinhole-equi, omni-radtan, omni-none, ds-none, eucm-none "
+                    "(pinhole-equidistant is pinhole-equi)");
     }
   }
 }
 
 TEST(CameraModelName, RejectsUnknownKalibrModels) {
   try {
-    ParseKalibrCameraModel("omni", "radtan", "camchain.yaml");
+    ParseKalibrCameraModel("scaramuzza", "none", "camchain.yaml");
     FAIL();
   } catch (const InputError& error) {
     EXPECT_EQ(error.field(), "camera_model");
     EXPECT_EQ(std::string(error.what()),
-              "camchain.yaml: 'camera_model': unsupported camera_model 'omni'; accepted: pinhole");
+              "camchain.yaml: 'camera_model': unsupported camera_model 'scaramuzza'; accepted: "
+              "pinhole, omni, ds, eucm (pinhole with radtan, equidistant or none; omni with "
+              "radtan or none; ds with none; eucm with none)");
   }
-  for (const std::string distortion : {"fov", "none", "equi", "Radtan"}) {
+  for (const std::string distortion : {"fov", "equi", "Radtan"}) {
     try {
       ParseKalibrCameraModel("pinhole", distortion, "camchain.yaml");
       ADD_FAILURE() << "accepted '" << distortion << "'";
     } catch (const InputError& error) {
       EXPECT_EQ(error.field(), "distortion_model");
-      EXPECT_NE(std::string(error.what()).find("accepted: radtan, equidistant"), std::string::npos);
+      EXPECT_NE(std::string(error.what()).find("accepted: pinhole with radtan, equidistant or none"),
+                std::string::npos);
     }
   }
 }
 
 TEST(CameraModelName, VisitRejectsInvalidId) {
-  EXPECT_THROW(CameraModelNumParams(static_cast<CameraModelId>(7)), CheckError);
+  EXPECT_THROW(CameraModelNumParams(static_cast<CameraModelId>(99)), CheckError);
 }
 
 TEST(Camera, IsInImageUsesOpenCvPixelConvention) {

@@ -34,4 +34,52 @@ inline Camera TumViEquidistantCamera() {
                  0.00020293673591811182}};
 }
 
+// A 1920x1080 machine-vision lens with OpenCV's default 5 coefficients.
+inline Camera Radtan5Camera() {
+  return Camera{CameraModelId::kPinholeRadtan5,
+                1920,
+                1080,
+                {1410.0, 1408.5, 962.3, 541.7, -0.31, 0.14, 2e-4, -3e-4, -0.035}};
+}
+
+// A strongly distorted 1920x1080 lens in OpenCV's rational model (the image
+// corner sees a ray 54 degrees off axis, at 0.70 of its pinhole radius).
+inline Camera RationalCamera() {
+  return Camera{CameraModelId::kPinholeRational,
+                1920,
+                1080,
+                {1150.0, 1149.0, 958.4, 543.1, 0.9, 0.25, 1.5e-4, -2.5e-4, 0.004, 1.25, 0.45,
+                 0.03}};
+}
+
+// Mei's omni model with radtan distortion (xi > 1 exercises the 1/xi cone).
+inline Camera OmniRadtanCamera() {
+  return Camera{CameraModelId::kOmniRadtan,
+                752,
+                480,
+                {720.0, 719.0, 371.5, 243.2, 1.15, -0.22, 0.06, 3e-4, -2e-4}};
+}
+
+inline Camera OmniCamera() {
+  return Camera{CameraModelId::kOmni, 640, 480, {560.0, 561.0, 322.0, 238.5, 0.8}};
+}
+
+// Double sphere, a 200-degree lens of the kind of the TUM VI dataset's
+// (1024x1024 here): 100 degrees off axis lands 490 px from the centre, inside
+// the image; the image corners lie outside the image circle.
+inline Camera DoubleSphereFisheyeCamera() {
+  return Camera{CameraModelId::kDoubleSphere,
+                1024,
+                1024,
+                {235.0, 235.2, 511.2, 513.6, -0.18, 0.59}};
+}
+
+// Extended unified, the same kind of 200-degree lens (100 degrees at 455 px).
+inline Camera EucmFisheyeCamera() {
+  return Camera{CameraModelId::kExtendedUnified,
+                1024,
+                1024,
+                {270.0, 270.2, 510.8, 512.9, 0.635, 1.04}};
+}
+
 }  // namespace rigcal::testing
