@@ -3,9 +3,11 @@
 #include <cctype>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
+#include "rigcal/camera/camera.h"
 #include "rigcal/util/atomic_file.h"
 #include "rigcal/util/error.h"
 #include "rigcal/io/yaml_reader.h"
@@ -86,6 +88,41 @@ Rigid3 ReadTransform(const YAML::Node& node, const std::string& source, const st
   return Rigid3::FromMatrix(m);
 }
 
+// Lengths of `intrinsics` and `distortion_coeffs` for a camera_model /
+// distortion_model pair. Throws InputError (empty file, field camera_model or
+// distortion_model) for a pair rigcal does not support.
+struct KalibrLayout {
+  size_t intrinsics = 4;
+  size_t distortion = 4;
+  std::string intrinsics_names;
+};
+
+KalibrLayout LayoutOf(const std::string& camera_model, const std::string& distortion_model) {
+  const CameraModelId id = ParseKalibrCameraModel(camera_model, distortion_model, "");
+  KalibrLayout layout;
+  const int lead = KalibrLeadingParams(id);
+  layout.intrinsics = 4 + static_cast<size_t>(lead);
+  layout.distortion = distortion_model == "none" ? 0 : 4;
+  const std::vector<std::string> names = CameraModelParamNames(id);
+  layout.intrinsics_names = "[";
+  for (int i = 0; i < lead; ++i) layout.intrinsics_names += names[4 + i] + ", ";
+  layout.intrinsics_names += "fu, fv, pu, pv]";
+  return layout;
+}
+
+// An InputError from CameraIntrinsics::Check or LayoutOf, re-raised with the
+// file, the camera's key path and the line of the offending key.
+[[noreturn]] void RethrowWithContext(const InputError& e, const std::string& source,
+                                     const std::string& name,
+                                     const std::map<std::string, YAML::Node>& values) {
+  const std::string key = e.field().substr(0, e.field().find('['));
+  std::string problem = e.problem();
+  const size_t semicolon = problem.find(';');
+  problem.insert(semicolon == std::string::npos ? problem.size() : semicolon,
+                 values.count(key) ? LineOf(values.at(key)) : "");
+  throw InputError(source, name + "." + e.field(), problem);
+}
+
 // resolution: [width, height], two integers (their sign is checked by CameraIntrinsics::Check).
 void ReadResolution(const YAML::Node& node, const std::string& source, const std::string& field,
                     CameraIntrinsics* intrinsics) {
@@ -106,11 +143,12 @@ CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
   for (const MapEntry& entry : entries) {
     const bool known = Contains(RequiredCameraKeys(), entry.key) ||
                        Contains(IgnoredCameraKeys(), entry.key) || entry.key == "T_cn_cnm1" ||
-                       entry.key == "rostopic";
+                       entry.key == "rostopic" || entry.key == "opencv_distortion_coeffs";
     if (!known) {
       throw InputError(source, name + "." + entry.key,
                        "is not a camchain key" + LineOf(entry.key_node) + "; accepted keys: " +
-                           JoinKeys(RequiredCameraKeys()) + ", T_cn_cnm1 (cam1, cam2, ...), rostopic" +
+                           JoinKeys(RequiredCameraKeys()) +
+                           ", T_cn_cnm1 (cam1, cam2, ...), rostopic, opencv_distortion_coeffs" +
                            " and Kalibr's " + JoinKeys(IgnoredCameraKeys()) + " (ignored)");
     }
     if (entry.key == "T_cn_cnm1" && number == 0) {
@@ -133,23 +171,40 @@ CamchainCamera ParseCamera(const YAML::Node& node, const std::string& source,
   in.camera_model =
       yaml::ReadString(values["camera_model"], source, field("camera_model"), "pinhole");
   in.distortion_model = yaml::ReadString(values["distortion_model"], source,
-                                                field("distortion_model"), "radtan or equidistant");
-  const std::vector<double> k = yaml::ReadDoubleList(
-      values["intrinsics"], source, field("intrinsics"), 4, "4 numbers [fu, fv, pu, pv] in pixels");
-  std::copy(k.begin(), k.end(), in.intrinsics.begin());
+                                         field("distortion_model"), "radtan, equidistant or none");
+  KalibrLayout layout;
+  try {
+    layout = LayoutOf(in.camera_model, in.distortion_model);
+  } catch (const InputError& e) {
+    RethrowWithContext(e, source, name, values);
+  }
+  in.intrinsics = yaml::ReadDoubleList(
+      values["intrinsics"], source, field("intrinsics"), layout.intrinsics,
+      std::to_string(layout.intrinsics) + " numbers " + layout.intrinsics_names + " for camera_model " +
+          in.camera_model + " (fu, fv, pu, pv in pixels)");
   in.distortion_coeffs = yaml::ReadDoubleList(
-      values["distortion_coeffs"], source, field("distortion_coeffs"), 4,
-      "4 numbers ([k1, k2, r1, r2] for radtan, [k1, k2, k3, k4] for equidistant)");
+      values["distortion_coeffs"], source, field("distortion_coeffs"), layout.distortion,
+      layout.distortion == 0 ? std::string("[] for distortion_model none")
+                             : std::string("4 numbers ([k1, k2, r1, r2] for radtan, [k1, k2, k3, k4] "
+                                           "for equidistant)"));
+  if (values.count("opencv_distortion_coeffs")) {
+    const YAML::Node& node = values["opencv_distortion_coeffs"];
+    const std::string expected =
+        "5 numbers [k1, k2, p1, p2, k3] or 8 [k1, k2, p1, p2, k3, k4, k5, k6] (OpenCV's order)";
+    if (!node.IsSequence() || (node.size() != 5 && node.size() != 8)) {
+      throw InputError(source, field("opencv_distortion_coeffs"),
+                       (node.IsSequence() ? "has " + std::to_string(node.size()) + " values"
+                                          : std::string("is not a list")) +
+                           LineOf(node) + "; expected " + expected);
+    }
+    in.opencv_distortion_coeffs = yaml::ReadDoubleList(
+        node, source, field("opencv_distortion_coeffs"), node.size(), expected);
+  }
   ReadResolution(values["resolution"], source, field("resolution"), &in);
   try {
     in.Check();
   } catch (const InputError& e) {
-    const std::string key = e.field().substr(0, e.field().find('['));
-    std::string problem = e.problem();
-    const size_t semicolon = problem.find(';');
-    problem.insert(semicolon == std::string::npos ? problem.size() : semicolon,
-                   values.count(key) ? LineOf(values[key]) : "");
-    throw InputError(source, field(e.field()), problem);
+    RethrowWithContext(e, source, name, values);
   }
   if (values.count("T_cn_cnm1")) {
     camera.T_cn_cnm1 = ReadTransform(values["T_cn_cnm1"], source, field("T_cn_cnm1"));
@@ -184,31 +239,44 @@ std::string FormatList(const double* values, size_t size) {
 }  // namespace
 
 void CameraIntrinsics::Check() const {
-  if (camera_model != "pinhole") {
-    throw InputError("", "camera_model",
-                     "is '" + camera_model + "'; rigcal supports only 'pinhole'");
+  const KalibrLayout layout = LayoutOf(camera_model, distortion_model);
+  if (intrinsics.size() != layout.intrinsics) {
+    throw InputError("", "intrinsics",
+                     "has " + std::to_string(intrinsics.size()) + " values; expected " +
+                         std::to_string(layout.intrinsics) + " " + layout.intrinsics_names +
+                         " for camera_model " + camera_model);
   }
-  if (distortion_model != "radtan" && distortion_model != "equidistant") {
-    throw InputError("", "distortion_model",
-                     "is '" + distortion_model +
-                         "'; expected 'radtan' or 'equidistant' (for no distortion use radtan "
-                         "with distortion_coeffs [0, 0, 0, 0])");
-  }
-  if (distortion_coeffs.size() != 4) {
+  if (distortion_coeffs.size() != layout.distortion) {
     throw InputError("", "distortion_coeffs",
-                     "has " + std::to_string(distortion_coeffs.size()) +
-                         " values; expected 4 for " + distortion_model);
+                     "has " + std::to_string(distortion_coeffs.size()) + " values; expected " +
+                         std::to_string(layout.distortion) + " for " + distortion_model);
   }
-  for (size_t i = 0; i < 4; ++i) {
-    if (!std::isfinite(intrinsics[i])) {
-      throw InputError("", "intrinsics[" + std::to_string(i) + "]", "is not a finite number");
+  if (!opencv_distortion_coeffs.empty()) {
+    if (camera_model != "pinhole" || distortion_model != "radtan") {
+      throw InputError("", "opencv_distortion_coeffs",
+                       "is given with camera_model " + camera_model + " and distortion_model " +
+                           distortion_model +
+                           "; it extends pinhole + radtan only (remove it, or use those)");
     }
-    if (!std::isfinite(distortion_coeffs[i])) {
-      throw InputError("", "distortion_coeffs[" + std::to_string(i) + "]",
-                       "is not a finite number");
+    if (opencv_distortion_coeffs.size() != 5 && opencv_distortion_coeffs.size() != 8) {
+      throw InputError("", "opencv_distortion_coeffs",
+                       "has " + std::to_string(opencv_distortion_coeffs.size()) +
+                           " values; expected 5 (k1, k2, p1, p2, k3) or 8 (k1, k2, p1, p2, k3, "
+                           "k4, k5, k6)");
     }
   }
-  for (size_t i = 0; i < 2; ++i) {
+  const auto check_finite = [](const std::vector<double>& values, const std::string& key) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i])) {
+        throw InputError("", key + "[" + std::to_string(i) + "]", "is not a finite number");
+      }
+    }
+  };
+  check_finite(intrinsics, "intrinsics");
+  check_finite(distortion_coeffs, "distortion_coeffs");
+  check_finite(opencv_distortion_coeffs, "opencv_distortion_coeffs");
+  const size_t lead = layout.intrinsics - 4;
+  for (size_t i = lead; i < lead + 2; ++i) {
     if (!(intrinsics[i] > 0.0)) {
       std::ostringstream value;
       value.precision(17);
@@ -287,17 +355,37 @@ std::string CamchainYamlToString(const Camchain& chain) {
   chain.Check();
   std::ostringstream out;
   out << "# Camera chain, Kalibr camchain.yaml format (written by rigcal).\n"
-      << "# intrinsics [fu, fv, pu, pv] and resolution [width, height] in pixels;\n"
+      << (std::all_of(chain.cameras.begin(), chain.cameras.end(),
+                      [](const CamchainCamera& c) { return c.intrinsics.camera_model == "pinhole"; })
+              ? "# intrinsics [fu, fv, pu, pv] and resolution [width, height] in pixels;\n"
+              : "# intrinsics [fu, fv, pu, pv] (after omni's xi, ds's xi, alpha, eucm's alpha, "
+                "beta)\n# and resolution [width, height] in pixels;\n")
       << "# T_cn_cnm1 maps points in cam(n-1)'s frame into cam(n)'s, translation in metres.\n";
   for (size_t n = 0; n < chain.cameras.size(); ++n) {
     const CamchainCamera& camera = chain.cameras[n];
     const CameraIntrinsics& in = camera.intrinsics;
     out << "cam" << n << ":\n"
         << "  camera_model: " << in.camera_model << "\n"
-        << "  intrinsics: " << FormatList(in.intrinsics.data(), 4) << "\n"
+        << "  intrinsics: " << FormatList(in.intrinsics.data(), in.intrinsics.size()) << "\n"
         << "  distortion_model: " << in.distortion_model << "\n"
-        << "  distortion_coeffs: " << FormatList(in.distortion_coeffs.data(), 4) << "\n"
-        << "  resolution: [" << in.width << ", " << in.height << "]\n";
+        << "  distortion_coeffs: "
+        << FormatList(in.distortion_coeffs.data(), in.distortion_coeffs.size()) << "\n";
+    if (!in.opencv_distortion_coeffs.empty()) {
+      out << "  # rigcal extension: the full OpenCV distortion (k1, k2, p1, p2, k3"
+          << (in.opencv_distortion_coeffs.size() == 8 ? ", k4, k5, k6" : "")
+          << "), which rigcal reads;\n"
+          << "  # Kalibr reads distortion_coeffs, its radtan approximation";
+      if (in.radtan_approximation_px >= 0.0) {
+        char figure[64];
+        std::snprintf(figure, sizeof(figure), " (up to %.3g px off in the image)",
+                      in.radtan_approximation_px);
+        out << figure;
+      }
+      out << ".\n  opencv_distortion_coeffs: "
+          << FormatList(in.opencv_distortion_coeffs.data(), in.opencv_distortion_coeffs.size())
+          << "\n";
+    }
+    out << "  resolution: [" << in.width << ", " << in.height << "]\n";
     if (camera.rostopic) out << "  rostopic: " << RosTopicText(*camera.rostopic) << "\n";
     if (camera.cam_overlaps) {
       out << "  cam_overlaps: [";

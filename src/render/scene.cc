@@ -64,16 +64,7 @@ void ReadCameras(const StrictMap& top, const std::string& source, const std::str
   for (size_t n = 0; n < scene->camchain.cameras.size(); ++n) {
     const CamchainCamera& cc = scene->camchain.cameras[n];
     const std::string cam = "cam" + std::to_string(n);
-    Camera camera;
-    camera.model_id = WithContext(file, cam, [&] {
-      return ParseKalibrCameraModel(cc.intrinsics.camera_model, cc.intrinsics.distortion_model, file);
-    });
-    camera.width = cc.intrinsics.width;
-    camera.height = cc.intrinsics.height;
-    camera.params.assign(cc.intrinsics.intrinsics.begin(), cc.intrinsics.intrinsics.end());
-    camera.params.insert(camera.params.end(), cc.intrinsics.distortion_coeffs.begin(),
-                         cc.intrinsics.distortion_coeffs.end());
-    WithContext(file, cam, [&] { camera.Check(file); return 0; });
+    const Camera camera = WithContext(file, cam, [&] { return ToCamera(cc.intrinsics, file); });
     if (n > 0) {
       if (!cc.T_cn_cnm1) {
         throw InputError(file, cam + ".T_cn_cnm1",

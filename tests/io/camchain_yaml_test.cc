@@ -108,7 +108,7 @@ TEST_F(CamchainYamlTest, ReadsKalibrCamchainIgnoringImuKeys) {
   const CameraIntrinsics& cam0 = chain.cameras[0].intrinsics;
   EXPECT_EQ(cam0.camera_model, "pinhole");
   EXPECT_EQ(cam0.distortion_model, "radtan");
-  EXPECT_EQ(cam0.intrinsics, (std::array<double, 4>{458.654, 457.296, 367.215, 248.375}));
+  EXPECT_EQ(cam0.intrinsics, (std::vector<double>{458.654, 457.296, 367.215, 248.375}));
   EXPECT_EQ(cam0.distortion_coeffs,
             (std::vector<double>{-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05}));
   EXPECT_EQ(cam0.width, 752);
@@ -283,14 +283,17 @@ TEST_F(CamchainYamlTest, RejectsBadIntrinsics) {
               "cam1.resolution[0]", "2 positive integers");
   ExpectError(c0 + Cam1(Cam1Keys("[457.5, 456.1, 380.0, 255]", "[0, 0, 0, 0]", "[752, -480]")),
               "cam1.resolution", "2 positive integers");
+  // Kalibr's fov distortion is not supported; the error lists the pairs that are.
   ExpectError(c0 + Cam1(Cam1Keys("[457.5, 456.1, 380.0, 255]", "[0]", "[752, 480]", "fov")),
-              "cam1.distortion_coeffs", "has 1 values");
+              "cam1.distortion_model", "pinhole with radtan, equidistant or none");
+  // distortion_model none takes no coefficients.
   ExpectError(
       c0 + Cam1(Cam1Keys("[457.5, 456.1, 380.0, 255]", "[0, 0, 0, 0]", "[752, 480]", "none")),
-      "cam1.distortion_model", "'radtan' or 'equidistant'");
+      "cam1.distortion_coeffs", "expected [] for distortion_model none");
+  // omni needs xi before fu, fv, pu, pv.
   std::string omni = c0;
   omni.replace(omni.find("pinhole"), 7, "omni");
-  ExpectError(omni, "cam0.camera_model", "only 'pinhole'");
+  ExpectError(omni, "cam0.intrinsics", "5 numbers [xi, fu, fv, pu, pv]");
 }
 
 TEST_F(CamchainYamlTest, RejectsBadTransforms) {

@@ -1,10 +1,12 @@
 // Reading and writing Kalibr camchain.yaml files (README, "Conventions"):
 //
 //   cam0:
-//     camera_model: pinhole
-//     intrinsics: [fu, fv, pu, pv]           # pixels
-//     distortion_model: radtan               # or equidistant
-//     distortion_coeffs: [k1, k2, r1, r2]    # equidistant: [k1, k2, k3, k4]
+//     camera_model: pinhole                  # or omni, ds, eucm
+//     intrinsics: [fu, fv, pu, pv]           # pixels; omni [xi, fu, fv, pu, pv],
+//                                            # ds [xi, alpha, ...], eucm [alpha, beta, ...]
+//     distortion_model: radtan               # or equidistant, none
+//     distortion_coeffs: [k1, k2, r1, r2]    # equidistant: [k1, k2, k3, k4]; none: []
+//     opencv_distortion_coeffs: [k1, k2, p1, p2, k3, k4, k5, k6]  # rigcal extension, below
 //     resolution: [width, height]            # pixels
 //   cam1:
 //     ...
@@ -15,6 +17,12 @@
 //     - [0.0, 0.0, 0.0, 1.0]
 //
 //     rostopic: /cam1/image_raw              # read and written (Kalibr's tools need it)
+//
+// opencv_distortion_coeffs (optional, pinhole + radtan only) carries OpenCV's
+// 5- or 8-coefficient distortion (rigcal's pinhole-radtan5 and
+// pinhole-rational), which Kalibr has no name for. Kalibr ignores the key and
+// reads distortion_coeffs, which rigcal then writes as the radtan
+// approximation of the full model; rigcal reads the full one.
 //
 // On read, Kalibr's other per-camera keys cam_overlaps, T_cam_imu and
 // timeshift_cam_imu are accepted and ignored; any other key is an error.
@@ -34,17 +42,27 @@ namespace rigcal {
 // One camera's intrinsics as Kalibr writes them. Bridged to rigcal::Camera
 // (camera/camera.h) outside this module.
 struct CameraIntrinsics {
-  std::string camera_model = "pinhole";                     // only "pinhole" is supported
-  std::string distortion_model = "radtan";                  // "radtan" or "equidistant"
-  std::array<double, 4> intrinsics = {0.0, 0.0, 0.0, 0.0};  // [fu, fv, pu, pv], pixels
-  // radtan: [k1, k2, r1, r2] (= OpenCV k1, k2, p1, p2); equidistant: [k1, k2, k3, k4].
+  std::string camera_model = "pinhole";  // "pinhole", "omni", "ds" or "eucm"
+  std::string distortion_model = "radtan";  // "radtan", "equidistant" or "none"
+  // [fu, fv, pu, pv] (pixels) after the model's own parameters: omni [xi, ...],
+  // ds [xi, alpha, ...], eucm [alpha, beta, ...] (Kalibr's layout).
+  std::vector<double> intrinsics = {0.0, 0.0, 0.0, 0.0};
+  // radtan: [k1, k2, r1, r2] (= OpenCV k1, k2, p1, p2); equidistant: [k1, k2, k3, k4]; none: [].
   std::vector<double> distortion_coeffs = {0.0, 0.0, 0.0, 0.0};
+  // Empty, or OpenCV's [k1, k2, p1, p2, k3] / [k1, k2, p1, p2, k3, k4, k5, k6]
+  // (the extension above); then distortion_coeffs is their radtan approximation.
+  std::vector<double> opencv_distortion_coeffs;
+  // Written as a comment beside opencv_distortion_coeffs when >= 0: how far
+  // (pixels, over the image) the radtan approximation lands from the full model.
+  double radtan_approximation_px = -1.0;
   int width = 0;   // pixels, > 0
   int height = 0;  // pixels, > 0
 
   // Throws InputError (empty file; field = the camchain key, e.g.
-  // "distortion_coeffs") for an unsupported model, a coefficient count other
-  // than 4, non-finite values, non-positive focal lengths or resolution.
+  // "distortion_coeffs") for an unsupported camera_model / distortion_model
+  // pair, list lengths other than the pair's layout, opencv_distortion_coeffs
+  // other than 5 or 8 values or beside anything but pinhole + radtan,
+  // non-finite values, non-positive focal lengths or resolution.
   void Check() const;
 };
 
