@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -63,6 +64,78 @@ bool InitialCamera(CameraModelId model_id, int width, int height, const std::vec
     if (!std::isfinite(camera->params[i])) return false;
   }
   return camera->params[0] > 0.0 && camera->params[1] > 0.0;
+}
+
+// Median over `views` (at most 25, evenly spread) of the per-view RMS after a
+// planar PnP and a short pose refinement under `camera`; views that fail count
+// as the image width.
+double MedianPoseRms(const Camera& camera, const std::vector<View>& views) {
+  const size_t step = std::max<size_t>(1, views.size() / 25);
+  std::vector<double> rms;
+  for (size_t k = 0; k < views.size(); k += step) {
+    const std::vector<CornerObservation>& corners = views[k].observation->corners;
+    Rigid3 T;
+    Eigen::VectorXd residuals;
+    if (internal::PlanarPnp(camera, corners, &T) && internal::RefinePose(camera, corners, {}, 10, &T) &&
+        internal::ResidualsAndJacobian(camera, corners, T, &residuals, nullptr)) {
+      rms.push_back(std::sqrt(residuals.squaredNorm() / corners.size()));
+    } else {
+      rms.push_back(camera.width);
+    }
+  }
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  return rms[rms.size() / 2];
+}
+
+// Starts of the wide-angle models: these models have more than one basin (a double-sphere
+// lens seen to 80 degrees is fitted within 0.05 px by xi = -0.18, alpha = 0.59 and by
+// xi = 0.31, alpha = 0.72 at a focal length 60% longer), so the calibration is run from
+// each start and the best fit kept.
+constexpr int kWideModelStarts = 3;
+
+// Initial wide-angle camera (omni, ds, eucm) for start `preset`: the model's parameters at
+// a stereographic-like lens (preset 0: omni xi = 1; ds xi = 0, alpha = 0.5; eucm alpha =
+// 0.5, beta = 1) or beside it (presets 1, 2), the principal point at the image centre, and
+// the focal length that fits the views best over a geometric grid from 0.1 to 3 image
+// widths. initCameraMatrix2D's homographies do not hold on fisheye images, so it is not
+// used.
+bool InitialWideCamera(CameraModelId model_id, int width, int height,
+                       const std::vector<View>& views, int preset, Camera* camera) {
+  Camera candidate;
+  candidate.model_id = model_id;
+  candidate.width = width;
+  candidate.height = height;
+  candidate.params.assign(CameraModelNumParams(model_id), 0.0);
+  candidate.params[2] = 0.5 * (width - 1);
+  candidate.params[3] = 0.5 * (height - 1);
+  double axis_scale = 1.0;  // fx over the focal length on the axis (pixels per unit of x / z)
+  if (model_id == CameraModelId::kOmniRadtan || model_id == CameraModelId::kOmni) {
+    const double xi[kWideModelStarts] = {1.0, 0.5, 1.6};
+    candidate.params[4] = xi[preset];
+    axis_scale = 1.0 + xi[preset];  // u = fx x / (z + xi d), d = z on the axis
+  } else if (model_id == CameraModelId::kDoubleSphere) {
+    const double xi[kWideModelStarts] = {0.0, -0.2, 0.3};
+    const double alpha[kWideModelStarts] = {0.5, 0.58, 0.7};
+    candidate.params[4] = xi[preset];
+    candidate.params[5] = alpha[preset];
+    axis_scale = 1.0 + xi[preset];
+  } else if (model_id == CameraModelId::kExtendedUnified) {
+    const double alpha[kWideModelStarts] = {0.5, 0.62, 0.75};
+    candidate.params[4] = alpha[preset];
+    candidate.params[5] = 1.0;
+  }
+  double best_rms = std::numeric_limits<double>::infinity();
+  constexpr int kSteps = 32;
+  for (int i = 0; i < kSteps; ++i) {
+    const double f = width * 0.1 * std::pow(30.0, i / (kSteps - 1.0));
+    candidate.params[0] = candidate.params[1] = axis_scale * f;
+    const double rms = MedianPoseRms(candidate, views);
+    if (rms < best_rms) {
+      best_rms = rms;
+      *camera = candidate;
+    }
+  }
+  return std::isfinite(best_rms) && best_rms < width;
 }
 
 // The views with at least half the corners of the fullest one: glimpses of a board at the
@@ -127,6 +200,7 @@ bool Adjust(const IntrinsicsCalibrationOptions& options, bool with_covariance, C
     }
     return 0;
   });
+  SetCameraModelBounds(&problem, camera->model_id, params);
   ceres::Solver::Options solver_options;
   // One non-eliminated block (the intrinsics): the reduced system is tiny and dense. Eigen's
   // dense Cholesky on it gives the same bits run after run (SuiteSparse's, through BLAS
@@ -231,9 +305,11 @@ std::string IntrinsicsCalibrationResult::BriefReport() const {
   return s.str();
 }
 
-IntrinsicsCalibrationResult CalibrateIntrinsics(CameraModelId model_id,
-                                                const CameraObservations& observations,
-                                                const IntrinsicsCalibrationOptions& options) {
+// One calibration; wide-angle models start from InitialWideCamera's `preset`.
+IntrinsicsCalibrationResult CalibrateIntrinsicsFrom(CameraModelId model_id,
+                                                    const CameraObservations& observations,
+                                                    const IntrinsicsCalibrationOptions& options,
+                                                    int preset) {
   try {
     options.Check();
   } catch (const InputError& e) {
@@ -265,9 +341,20 @@ IntrinsicsCalibrationResult CalibrateIntrinsics(CameraModelId model_id,
     return fail(std::to_string(views.size()) + " usable frames, fewer than min_frames");
   }
   Camera camera;
-  if (!InitialCamera(model_id, observations.width, observations.height, views, &camera) &&
-      !InitialCamera(model_id, observations.width, observations.height, BestViews(views),
-                     &camera)) {
+  const std::optional<Camera>& start = options.initial_camera;
+  if (start && start->model_id == model_id && start->width == observations.width &&
+      start->height == observations.height &&
+      static_cast<int>(start->params.size()) == CameraModelNumParams(model_id)) {
+    camera = *start;
+  } else if (!CameraModelIsPinhole(model_id)) {
+    if (!InitialWideCamera(model_id, observations.width, observations.height, views, preset,
+                           &camera)) {
+      return fail("initialisation failed: no focal length from 0.1 to 3 image widths fits "
+                  "the views");
+    }
+  } else if (!InitialCamera(model_id, observations.width, observations.height, views, &camera) &&
+             !InitialCamera(model_id, observations.width, observations.height, BestViews(views),
+                            &camera)) {
     return fail("closed-form initialisation (initCameraMatrix2D) failed");
   }
   result.initial_camera = camera;
@@ -343,6 +430,31 @@ IntrinsicsCalibrationResult CalibrateIntrinsics(CameraModelId model_id,
           << result.rejected.size() << " rejected";
   result.message = summary.str();
   return result;
+}
+
+IntrinsicsCalibrationResult CalibrateIntrinsics(CameraModelId model_id,
+                                                const CameraObservations& observations,
+                                                const IntrinsicsCalibrationOptions& options) {
+  const bool warm = options.initial_camera && options.initial_camera->model_id == model_id;
+  if (CameraModelIsPinhole(model_id) || warm) {
+    return CalibrateIntrinsicsFrom(model_id, observations, options, 0);
+  }
+  // Wide-angle models: every start, the fit with the lowest RMS over (nearly) the most
+  // corners kept.
+  std::vector<IntrinsicsCalibrationResult> results;
+  int most = 0;
+  for (int preset = 0; preset < kWideModelStarts; ++preset) {
+    results.push_back(CalibrateIntrinsicsFrom(model_id, observations, options, preset));
+    if (results.back().success) most = std::max(most, results.back().num_corners_used);
+  }
+  int best = 0;
+  for (int k = 1; k < kWideModelStarts; ++k) {
+    const IntrinsicsCalibrationResult& r = results[k];
+    if (!r.success || r.num_corners_used < 0.98 * most) continue;
+    const IntrinsicsCalibrationResult& b = results[best];
+    if (!b.success || b.num_corners_used < 0.98 * most || r.rms_px < b.rms_px) best = k;
+  }
+  return results[best];
 }
 
 }  // namespace rigcal

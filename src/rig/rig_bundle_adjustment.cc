@@ -19,6 +19,7 @@
 #include "rigcal/geometry/se3_manifold.h"
 #include "rigcal/data/frame_sync.h"
 #include "rigcal/estimation/solver_termination.h"
+#include "rigcal/camera/reprojection_error.h"
 #include "rigcal/rig/cost_functions/rig_reprojection_cost.h"
 
 namespace rigcal {
@@ -128,7 +129,11 @@ int AddRigResiduals(RigProblemData& data, double huber_loss_px, ceres::Manifold*
     problem->SetManifold(pose, se3_manifold);
     if (with_extrinsic) problem->SetManifold(extrinsic, se3_manifold);
     if (with_board) problem->SetManifold(board, se3_manifold);
-    if (!data.refine_intrinsics[k]) problem->SetParameterBlockConstant(intrinsics);
+    if (!data.refine_intrinsics[k]) {
+      problem->SetParameterBlockConstant(intrinsics);
+    } else {
+      SetCameraModelBounds(problem, data.cameras[k].model_id, intrinsics);
+    }
   }
   return count;
 }

@@ -25,8 +25,27 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/problem.h>
+
+#include <cmath>
+#include <vector>
+
+#include "rigcal/camera/camera.h"
 
 namespace rigcal {
+
+// Keeps an intrinsics block inside the model's bounds (CameraModelBounds in
+// camera.h: omni xi >= 0, ds alpha in [0, 1], ...), so a step cannot leave
+// the region where the model is defined. No bound for the pinhole models.
+inline void SetCameraModelBounds(ceres::Problem* problem, CameraModelId model_id,
+                                 double* intrinsics) {
+  std::vector<double> lower, upper;
+  CameraModelBounds(model_id, &lower, &upper);
+  for (size_t i = 0; i < lower.size(); ++i) {
+    if (std::isfinite(lower[i])) problem->SetParameterLowerBound(intrinsics, static_cast<int>(i), lower[i]);
+    if (std::isfinite(upper[i])) problem->SetParameterUpperBound(intrinsics, static_cast<int>(i), upper[i]);
+  }
+}
 
 // T * p for T stored as [qx, qy, qz, qw, tx, ty, tz].
 template <typename T>

@@ -18,6 +18,7 @@
 // boards gives two "frames" with the same frame_id).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,10 @@ struct IntrinsicsCalibrationOptions {
   int max_iterations = 200;
   // Compute the intrinsics' covariance (ceres::Covariance).
   bool compute_covariance = true;
+  // Start from this camera instead of the closed-form initialisation (used when
+  // its model and image size are the calibration's; model selection warm-starts
+  // its cross-validation folds from the fit on all frames).
+  std::optional<Camera> initial_camera;
   // Options of the final board poses (the pose covariances are conditioned on
   // the calibrated intrinsics).
   BoardPoseOptions pose_options;
