@@ -1,7 +1,9 @@
 #include "rigcal/calibration/calibrate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "pair_models.h"
@@ -131,6 +133,7 @@ void FillPlotData(const Camera& camera, const CameraObservations& obs,
         Eigen::Vector2d predicted;
         if (camera.Project(pose->T_cam_board * c.point_in_board, &predicted)) {
           out->residuals.push_back(c.pixel - predicted);
+          out->residual_pixels.push_back(c.pixel);
         }
       }
     }
@@ -140,6 +143,56 @@ void FillPlotData(const Camera& camera, const CameraObservations& obs,
       out->frame_usable.push_back(frame_usable);
     }
   }
+}
+
+// Radial structure left in a camera's residuals: the radial component of the residuals
+// (outward positive) averaged in 8 bins of equal counts by distance from the principal
+// point. A bin whose mean exceeds 5 of its standard errors, a quarter of the residual RMS
+// and 0.02 px is a distortion the model did not capture. Returns the warning's text, or
+// empty when no bin does (or there are fewer than 400 residuals).
+std::string RadialStructure(const Camera& camera, const std::vector<Eigen::Vector2d>& residuals,
+                            const std::vector<Eigen::Vector2d>& pixels) {
+  constexpr int kBins = 8;
+  if (residuals.size() < 400 || residuals.size() != pixels.size()) return "";
+  const Eigen::Vector2d centre(camera.cx(), camera.cy());
+  std::vector<std::pair<double, double>> by_radius;  // (radius px, radial residual px)
+  double sum_squares = 0.0;
+  for (size_t i = 0; i < residuals.size(); ++i) {
+    const Eigen::Vector2d d = pixels[i] - centre;
+    const double r = d.norm();
+    sum_squares += residuals[i].squaredNorm();
+    if (r < 1e-6) continue;
+    by_radius.emplace_back(r, residuals[i].dot(d) / r);
+  }
+  std::sort(by_radius.begin(), by_radius.end());
+  const double rms = std::sqrt(sum_squares / residuals.size());
+  double worst_z = 0.0;
+  std::string text;
+  for (int b = 0; b < kBins; ++b) {
+    const size_t lo = by_radius.size() * b / kBins, hi = by_radius.size() * (b + 1) / kBins;
+    const double n = static_cast<double>(hi - lo);
+    if (n < 20) continue;
+    double sum = 0.0, sum2 = 0.0;
+    for (size_t i = lo; i < hi; ++i) {
+      sum += by_radius[i].second;
+      sum2 += by_radius[i].second * by_radius[i].second;
+    }
+    const double mean = sum / n;
+    const double sem = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / (n - 1));
+    const double z = std::abs(mean) / std::max(sem, 1e-12);
+    if (z > 5.0 && std::abs(mean) > 0.25 * rms && std::abs(mean) > 0.02 && z > worst_z) {
+      worst_z = z;
+      char line[256];
+      std::snprintf(line, sizeof(line),
+                    "the residuals still show radial structure: mean radial residual %+.3g px at "
+                    "%.0f-%.0f px from the principal point (%.0f standard errors; RMS %.3g px); "
+                    "the lens needs a richer model than %s (try --models auto)",
+                    mean, by_radius[lo].first, by_radius[hi - 1].first, z, rms,
+                    CameraModelName(camera.model_id).c_str());
+      text = line;
+    }
+  }
+  return text;
 }
 
 // Where a pair's recommended model was adjusted at pixel level with the
@@ -299,8 +352,16 @@ CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOption
       }
     }
   } else {
-    const CameraModelId model =
+    CameraModelId model =
         options.camera_models.size() == 1 ? options.camera_models[0] : options.camera_models[i];
+    if (options.select_camera_models) {
+      cam.model_selection =
+          SelectCameraModel(obs, options.intrinsics_options, options.model_selection_options);
+      model = cam.model_selection->chosen;
+      if (!cam.model_selection->cross_validated) {
+        st.warnings.push_back(obs.camera_name + ": --models auto: " + cam.model_selection->summary);
+      }
+    }
     const IntrinsicsCalibrationResult r =
         CalibrateIntrinsics(model, obs, options.intrinsics_options);
     if (!r.success) {
@@ -336,6 +397,12 @@ CameraStage CalibrateCamera(const CalibrationInput& input, const CalibrateOption
   }
   cam.num_frames_used = static_cast<int>(frames_used.size());
   FillPlotData(cam.camera, obs, st.poses, input.targets, &cam);
+  if (!cam.intrinsics_given) {
+    cam.radial_structure = RadialStructure(cam.camera, cam.residuals, cam.residual_pixels);
+    if (!cam.radial_structure.empty()) {
+      st.warnings.push_back(obs.camera_name + ": " + cam.radial_structure);
+    }
+  }
   st.report = std::move(cam);
   return st;
 }
@@ -424,6 +491,7 @@ CalibrationReport Calibrate(const CalibrationInput& input, const CalibrateOption
   report.provenance.version = Version();
   CalibrateOptions per_camera = options;
   per_camera.pose_options.num_threads = std::max(1, threads / std::min(n, threads));
+  per_camera.model_selection_options.num_threads = per_camera.pose_options.num_threads;
   Progress camera_progress("calibrate", n, "cameras (intrinsics, board poses)",
                            options.show_progress);
   ParallelFor(n, threads, [&](int i) {

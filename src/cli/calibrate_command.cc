@@ -189,9 +189,18 @@ CalibrateOptions MakeOptions(const std::string& model, const std::vector<std::st
       throw InputError("", "--model", "is '" + model + "'; expected auto, A, B or C");
     }
   }
-  if (!models.empty()) {
+  if (models.size() == 1 && models[0] == "auto") {
+    options.select_camera_models = true;
+  } else if (!models.empty()) {
     options.camera_models.clear();
-    for (const std::string& m : models) options.camera_models.push_back(ParseCameraModelName(m, "", "--models"));
+    for (const std::string& m : models) {
+      if (m == "auto") {
+        throw InputError("", "--models",
+                         "'auto' chooses every camera's model; give it alone, or name one "
+                         "model per camera");
+      }
+      options.camera_models.push_back(ParseCameraModelName(m, "", "--models"));
+    }
   }
   const std::optional<MotionPairSelection> selection = ParseMotionPairSelection(motion_pairs);
   if (!selection) {
@@ -404,6 +413,18 @@ int DetectCalibrateAndWrite(RunSetup setup, const CalibrateOptions& options,
                    RigTransform(report, p.camera_b, p.camera_a).has_value())) {
         continue;
       }
+      const std::string name = "stereo_" + report.cameras[p.camera_a].name + "_" +
+                               report.cameras[p.camera_b].name + ".yaml";
+      const Camera& cam_a = report.cameras[p.camera_a].camera;
+      const Camera& cam_b = report.cameras[p.camera_b].camera;
+      if (!CameraModelIsPinhole(cam_a.model_id) || !CameraModelIsPinhole(cam_b.model_id)) {
+        const Camera& wide = CameraModelIsPinhole(cam_a.model_id) ? cam_b : cam_a;
+        report.warnings.push_back(name + " not written: OpenCV's stereo rectification "
+                                  "(cv::stereoRectify, cv::initUndistortRectifyMap) has no " +
+                                  CameraModelName(wide.model_id) +
+                                  " model; camchain.yaml and results.json carry the pair");
+        continue;
+      }
       files.emplace_back("stereo_" + report.cameras[p.camera_a].name + "_" +
                              report.cameras[p.camera_b].name + ".yaml",
                          StereoFileString(report, static_cast<int>(i)));
@@ -479,7 +500,9 @@ int RunCalibrate(int argc, char** argv) {
   app.add_option("--observations", observations_dir,
                  "folder of observation CSVs (rigcal detect output) used instead of images");
   app.add_option("--models", models,
-                 "camera model: pinhole-radtan (default) or pinhole-equi; one for all or one per camera");
+                 "camera model: pinhole-radtan (default), pinhole-radtan5, pinhole-rational, "
+                 "pinhole-equi, omni-radtan, omni-none, ds-none or eucm-none, one for all or one "
+                 "per camera; or auto: choose each camera's by cross-validation");
   app.add_option("--model", model, "auto (default), A, B or C: the model to recommend");
   app.add_option("--motion-pairs", motion_pairs,
                  "frame pairs for Model C: consecutive (default) or large-rotation");
@@ -570,6 +593,7 @@ int RunCalibrate(int argc, char** argv) {
     if (!intrinsics_path.empty()) add("intrinsics", {intrinsics_path});
     std::vector<std::string> model_names;
     for (CameraModelId id : options.camera_models) model_names.push_back(CameraModelName(id));
+    if (options.select_camera_models) model_names = {"auto"};
     add("models", model_names, true);
     add("model", {model});
     add("motion-pairs", {motion_pairs});

@@ -6,6 +6,7 @@ rigcal_add_library(pose
     board_odometry.cc
     board_pose.cc
     intrinsics_calibration.cc
+    model_selection.cc
     rig_initialization.cc
     planar_pnp.cc
   DEPS rigcal_rig rigcal_estimation rigcal_board rigcal_camera rigcal_data rigcal_geometry

@@ -87,13 +87,13 @@ std::string RigSection(const CalibrationReport& report, bool color) {
 std::string ConsoleSummary(const CalibrationReport& report, bool color, bool include_warnings) {
   std::string out;
   out += "cameras\n";
-  out += Format("  %-8s %-15s %9s %9s %9s %9s %8s %7s %s\n", "name", "model", "fx", "fy", "cx",
+  out += Format("  %-8s %-16s %9s %9s %9s %9s %8s %7s %s\n", "name", "model", "fx", "fy", "cx",
                 "cy", "rms px", "frames", "intrinsics");
   for (const CameraReport& c : report.cameras) {
     const IntrinsicsStatus q = c.intrinsics.status;
     const bool bad = q == IntrinsicsStatus::kUnobservable || q == IntrinsicsStatus::kFailed;
     const bool flagged = bad || q == IntrinsicsStatus::kWeak;
-    out += Format("  %-8s %-15s %9.3f %9.3f %9.3f %9.3f %8.3f %7d ", c.name.c_str(),
+    out += Format("  %-8s %-16s %9.3f %9.3f %9.3f %9.3f %8.3f %7d ", c.name.c_str(),
                   CameraModelName(c.camera.model_id).c_str(), c.camera.fx(), c.camera.fy(),
                   c.camera.cx(), c.camera.cy(), c.reprojection_rms_px, c.num_frames_used) +
            (flagged ? Paint(IntrinsicsColumn(c), color, bad) : IntrinsicsColumn(c)) + "\n";
@@ -102,6 +102,17 @@ std::string ConsoleSummary(const CalibrationReport& report, bool color, bool inc
       if (!c.intrinsics.advice.empty()) out += "           " + c.intrinsics.advice + "\n";
     }
     out += RejectedLine(c.rejected_frames);
+    if (c.model_selection && c.model_selection->cross_validated) {
+      out += "           model chosen by --models auto: " + c.model_selection->summary + "\n";
+      out += Format("           %-17s %6s %10s %12s  %s\n", "candidate", "params", "train px",
+                    "held-out px", "verdict");
+      for (const ModelCandidateResult& m : c.model_selection->candidates) {
+        out += Format("           %-17s %6d %10s %12s  %s\n", CameraModelName(m.model).c_str(),
+                      m.num_params, m.rms_px >= 0 ? Format("%.4f", m.rms_px).c_str() : "-",
+                      m.heldout_rms_px >= 0 ? Format("%.4f", m.heldout_rms_px).c_str() : "-",
+                      m.verdict.c_str());
+      }
+    }
     if (c.odometry == "visual") {
       const VoTrackStats& t = c.vo.stats;
       out += Format("           visual odometry %s: %d/%d frames localised, %d keyframes, %d "

@@ -110,6 +110,72 @@ std::string VisualOdometryPlots(const CameraReport& c) {
   return h;
 }
 
+// `--models auto`: every candidate's training and held-out RMS and its verdict.
+std::string ModelSelectionTable(const CameraReport& c) {
+  if (!c.model_selection) return "";
+  const ModelSelectionResult& m = *c.model_selection;
+  std::string h = "<p>Camera model chosen by <code>--models auto</code>: " + Escape(m.summary) +
+                  ".</p>\n";
+  if (!m.cross_validated) return h;
+  h += "<table><tr><th>candidate</th><th>parameters</th><th>training RMS (px)</th>"
+       "<th>held-out RMS (px)</th><th>verdict</th></tr>\n";
+  for (const ModelCandidateResult& r : m.candidates) {
+    h += "<tr><td>" + Escape(CameraModelName(r.model)) + "</td><td>" +
+         std::to_string(r.num_params) + "</td><td>" +
+         (r.rms_px >= 0 ? Format("%.4f", r.rms_px) : std::string("-")) + "</td><td>" +
+         (r.heldout_rms_px >= 0 ? Format("%.4f", r.heldout_rms_px) : std::string("-")) +
+         "</td><td>" + Escape(r.verdict) + "</td></tr>\n";
+  }
+  return h + "</table>\n";
+}
+
+// What shows an under-fitted lens: the radial component of the residuals against the
+// distance from the principal point (with its mean in 10 bins), and the mean residual
+// vector over the image.
+std::string LensResidualPlots(const CameraReport& c) {
+  if (c.residuals.empty() || c.residuals.size() != c.residual_pixels.size()) return "";
+  LineSeries points{"corners", {}, {}, 0, 1, true, false};
+  std::vector<std::pair<double, double>> by_radius;
+  for (size_t i = 0; i < c.residuals.size(); ++i) {
+    const Eigen::Vector2d d = c.residual_pixels[i] - Eigen::Vector2d(c.camera.cx(), c.camera.cy());
+    const double r = d.norm();
+    if (r < 1e-6) continue;
+    by_radius.emplace_back(r, c.residuals[i].dot(d) / r);
+  }
+  std::sort(by_radius.begin(), by_radius.end());
+  for (const auto& [r, e] : by_radius) {
+    points.x.push_back(r);
+    points.y.push_back(e);
+  }
+  LineSeries mean{"mean of 10 bins", {}, {}, 3, 1, true, true};
+  for (int b = 0; b < 10 && by_radius.size() >= 10; ++b) {
+    const size_t lo = by_radius.size() * b / 10, hi = by_radius.size() * (b + 1) / 10;
+    double sr = 0.0, se = 0.0;
+    for (size_t i = lo; i < hi; ++i) {
+      sr += by_radius[i].first;
+      se += by_radius[i].second;
+    }
+    mean.x.push_back(sr / (hi - lo));
+    mean.y.push_back(se / (hi - lo));
+  }
+  LinePanel radial;
+  radial.x_label = "distance from the principal point (px)";
+  radial.y_label = "radial residual (px, outward +)";
+  radial.series = {points, mean};
+  PlotStyle radial_style{560, 360, "Radial residual vs radius " + c.name, "", ""};
+  const int cell = std::max(16, std::max(c.camera.width, c.camera.height) / 16);
+  PlotStyle field_style{560, std::max(200, 560 * c.camera.height / std::max(1, c.camera.width)),
+                        "Mean residual per cell " + c.name, "u (px)", "v (px, down)"};
+  double scale = 1.0;
+  const std::string field = ResidualFieldPng(c.residual_pixels, c.residuals, c.camera.width,
+                                             c.camera.height, cell, field_style, &scale);
+  return Img(LinePlotPng({radial}, radial_style), radial_style.title) + "<figure>" +
+         Img(field, field_style.title) +
+         Format("<figcaption>arrows: mean residual of each %d px cell, 1 px of residual drawn "
+                "%.3g px long</figcaption></figure>",
+                cell, scale);
+}
+
 std::string CameraSection(const CameraReport& c) {
   std::string h = "<h3>" + Escape(c.name) + "</h3>\n<p>" +
                   Escape(CameraModelName(c.camera.model_id)) + " " +
@@ -155,12 +221,16 @@ std::string CameraSection(const CameraReport& c) {
     for (const auto& r : c.rejected_frames) h += "<li>" + Escape(r) + "</li>";
     h += "</ul>\n";
   }
+  h += ModelSelectionTable(c);
+  if (!c.radial_structure.empty()) {
+    h += "<p class=\"weak\">Warning: " + Escape(c.radial_structure) + "</p>\n";
+  }
   PlotStyle scatter{420, 420, "Reprojection residuals " + c.name, "du (px)", "dv (px)"};
   PlotStyle heat{560, std::max(200, 560 * c.camera.height / std::max(1, c.camera.width)),
                  "Corner coverage " + c.name, "u (px)", "v (px, down)"};
   h += "<div class=\"plots\">" + Img(ScatterPlotPng(c.residuals, scatter), scatter.title) +
        Img(HeatMapPng(c.corner_pixels, c.camera.width, c.camera.height, 32, heat), heat.title) +
-       FrameErrorPlot(c) + "</div>\n";
+       FrameErrorPlot(c) + LensResidualPlots(c) + "</div>\n";
   return h;
 }
 

@@ -266,6 +266,56 @@ std::string ScatterPlotPng(const std::vector<Eigen::Vector2d>& points, const Plo
   return canvas.Finish();
 }
 
+std::string ResidualFieldPng(const std::vector<Eigen::Vector2d>& pixels,
+                             const std::vector<Eigen::Vector2d>& residuals, int width, int height,
+                             int cell_px, const PlotStyle& style, double* arrow_scale) {
+  RIGCAL_CHECK(width > 0 && height > 0 && cell_px > 0);
+  RIGCAL_CHECK_EQ(pixels.size(), residuals.size());
+  const int nx = (width + cell_px - 1) / cell_px, ny = (height + cell_px - 1) / cell_px;
+  std::vector<Eigen::Vector2d> sum(nx * ny, Eigen::Vector2d::Zero());
+  std::vector<int> count(nx * ny, 0);
+  for (size_t k = 0; k < pixels.size(); ++k) {
+    const int i = static_cast<int>(std::floor(pixels[k].x() / cell_px));
+    const int j = static_cast<int>(std::floor(pixels[k].y() / cell_px));
+    if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+    sum[j * nx + i] += residuals[k];
+    ++count[j * nx + i];
+  }
+  double longest = 0.0;
+  for (int c = 0; c < nx * ny; ++c) {
+    if (count[c] >= 3) longest = std::max(longest, (sum[c] / count[c]).norm());
+  }
+  // The longest mean residual is drawn 0.9 cell long.
+  const double scale = longest > 0.0 ? 0.9 * cell_px / longest : 1.0;
+  if (arrow_scale != nullptr) *arrow_scale = scale;
+  PngCanvas canvas(style);
+  plstream& pls = canvas.pls();
+  pls.adv(0);
+  pls.vpas(0.1, 0.9, 0.12, 0.9, static_cast<double>(height) / width);
+  pls.wind(0, width, height, 0);  // y down, as in the image
+  pls.col0(kAxes);
+  pls.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  pls.lab(style.x_label.c_str(), style.y_label.c_str(), style.title.c_str());
+  pls.col0(kRed);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int c = j * nx + i;
+      if (count[c] < 3) continue;
+      const Eigen::Vector2d base((i + 0.5) * cell_px, (j + 0.5) * cell_px);
+      const Eigen::Vector2d d = scale * sum[c] / count[c];
+      const Eigen::Vector2d tip = base + d;
+      pls.join(base.x(), base.y(), tip.x(), tip.y());
+      if (d.norm() > 1e-9) {  // a small head: two strokes back from the tip
+        const Eigen::Vector2d back = -0.3 * d;
+        const Eigen::Vector2d side(-back.y() * 0.5, back.x() * 0.5);
+        pls.join(tip.x(), tip.y(), tip.x() + back.x() + side.x(), tip.y() + back.y() + side.y());
+        pls.join(tip.x(), tip.y(), tip.x() + back.x() - side.x(), tip.y() + back.y() - side.y());
+      }
+    }
+  }
+  return canvas.Finish();
+}
+
 std::string HeatMapPng(const std::vector<Eigen::Vector2d>& points, int width, int height,
                        int cell_px, const PlotStyle& style) {
   RIGCAL_CHECK(width > 0 && height > 0 && cell_px > 0);

@@ -111,10 +111,31 @@ Json CameraJson(const CameraReport& c) {
   j["intrinsics"] = VectorJson({in.intrinsics.begin(), in.intrinsics.end()});
   j["distortion_model"] = in.distortion_model;
   j["distortion_coeffs"] = VectorJson(in.distortion_coeffs);
+  if (!in.opencv_distortion_coeffs.empty()) {
+    j["opencv_distortion_coeffs"] = VectorJson(in.opencv_distortion_coeffs);
+  }
+  j["params"] = VectorJson(c.camera.params);  // rigcal's storage order, as params_names
   j["resolution"] = {in.width, in.height};
   j["intrinsics_given"] = c.intrinsics_given;
   j["params_sigma"] = VectorJson(c.params_sigma);
   j["params_names"] = CameraModelParamNames(c.camera.model_id);  // of params_sigma, in order
+  if (c.model_selection) {
+    Json candidates = Json::array();
+    for (const ModelCandidateResult& m : c.model_selection->candidates) {
+      candidates.push_back({{"camera_model", CameraModelName(m.model)},
+                            {"num_params", m.num_params},
+                            {"rms_px", m.fitted ? Number(m.rms_px) : Json(nullptr)},
+                            {"heldout_rms_px",
+                             m.heldout_rms_px >= 0 ? Number(m.heldout_rms_px) : Json(nullptr)},
+                            {"heldout_corners", m.heldout_corners},
+                            {"verdict", m.verdict}});
+    }
+    j["model_selection"] = {{"cross_validated", c.model_selection->cross_validated},
+                            {"chosen", CameraModelName(c.model_selection->chosen)},
+                            {"summary", c.model_selection->summary},
+                            {"candidates", candidates}};
+  }
+  if (!c.radial_structure.empty()) j["radial_structure"] = c.radial_structure;
   const IntrinsicsAssessment& q = c.intrinsics;
   j["intrinsics_status"] = IntrinsicsStatusName(q.status);
   if (q.status != IntrinsicsStatus::kGiven && q.status != IntrinsicsStatus::kFailed) {

@@ -14,6 +14,7 @@
 #include "rigcal/odometry/visual_odometry.h"
 #include "rigcal/pose/board_odometry.h"
 #include "rigcal/pose/board_pose.h"
+#include "rigcal/pose/model_selection.h"
 #include "rigcal/pose/intrinsics_calibration.h"
 
 namespace rigcal {
@@ -49,6 +50,10 @@ struct CalibrateOptions {
   // Camera model per camera: one entry applies to all cameras. Ignored for
   // cameras whose intrinsics are given.
   std::vector<CameraModelId> camera_models = {CameraModelId::kPinholeRadtan};
+  // `--models auto`: choose each calibrated camera's model by cross-validation
+  // (pose/model_selection.h) instead of camera_models.
+  bool select_camera_models = false;
+  ModelSelectionOptions model_selection_options;
   // Known intrinsics (camchain.yaml), one camera per dataset camera in order.
   std::optional<Camchain> intrinsics;
   std::string intrinsics_file;  // for messages

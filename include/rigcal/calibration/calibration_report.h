@@ -159,9 +159,15 @@ struct CameraReport {
   // "visual" (monocular visual odometry on its images; `vo` then holds the figures).
   std::string odometry = "board";
   VisualOdometryReport vo;
-  // For the plots: reprojection residuals (px) and observed corner pixels (subsampled).
+  // `--models auto`: every candidate's scores and the verdicts (pose/model_selection.h).
+  std::optional<ModelSelectionResult> model_selection;
+  // For the plots: reprojection residuals (px) and observed corner pixels (subsampled);
+  // residual_pixels[i] is the corner of residuals[i] (only corners with a usable pose).
   std::vector<Eigen::Vector2d> residuals;
+  std::vector<Eigen::Vector2d> residual_pixels;
   std::vector<Eigen::Vector2d> corner_pixels;
+  // Radial structure left in the residuals (empty when none): the warning's text.
+  std::string radial_structure;
   // Per frame with a board pose, in frame order: the largest reprojection RMS of its board
   // poses (px) and whether every one of them is usable (the per-frame error plot).
   std::vector<std::string> frame_ids;
