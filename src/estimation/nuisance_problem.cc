@@ -286,7 +286,12 @@ ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options) {
   co.sparse_linear_algebra_library_type =
       ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
                                                                             : ceres::EIGEN_SPARSE;
-  co.num_threads = options.num_threads;
+  // One thread whatever options.num_threads: with two, SuiteSparseQR's parallel
+  // factorisation (TBB) changed the covariance's last bits from run to run on a loaded
+  // machine (scale/scale_test, one run in four with another test beside it), and rigcal
+  // promises the same bits for every --threads. The problems here are small.
+  (void)options;
+  co.num_threads = 1;
   co.apply_loss_function = true;
   return co;
 }
