@@ -26,8 +26,9 @@ foreach(set stereo_aprilgrid stereo_checkerboard nonoverlap_aprilgrid nonoverlap
   set_tests_properties(render/full_${set} PROPERTIES FIXTURES_SETUP rendered_${set})
 endforeach()
 # Renders of boards people own (issue 20), scenes kept with the calibration tests: ChArUco
-# and circle-grid stereo sets, a 3-camera symmetric circle-grid rig.
-foreach(scene stereo_charuco stereo_acircles trinocular_circles)
+# and circle-grid stereo sets, a 3-camera symmetric circle-grid rig; and of lens models
+# (issue 19): four cameras of four models, a 200-degree fisheye pair.
+foreach(scene stereo_charuco stereo_acircles trinocular_circles lens_models fisheye_stereo)
   add_test(NAME render/${scene}
     COMMAND ${RIGCAL_RENDER_COMMAND} render
             ${PROJECT_SOURCE_DIR}/tests/calibration/scenes/${scene}.yaml

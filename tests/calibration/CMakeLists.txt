@@ -78,3 +78,11 @@ rigcal_add_test(calibration multicam_test
   DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_render rigcal_io)
 set_tests_properties(calibration/multicam_test PROPERTIES
   FIXTURES_REQUIRED "rendered_surround_aprilgrid;rendered_line_mixed;rendered_rig_board_and_scene")
+
+# Camera models beyond radtan-4 (issue 19): renders of scenes/lens_models.yaml and
+# scenes/fisheye_stereo.yaml through rigcal calibrate, and the detector on the fisheye pair.
+rigcal_add_test(calibration lens_models_test
+  SRCS lens_models_test.cc
+  DEPS calibrate_test_util rigcal_cli rigcal_calibration rigcal_detection_testing rigcal_io)
+set_tests_properties(calibration/lens_models_test PROPERTIES
+  FIXTURES_REQUIRED "rendered_lens_models;rendered_fisheye_stereo")
