@@ -137,6 +137,79 @@ inline void PixelToPlane(const double* params, const double* pixel, double* plan
 
 }  // namespace internal
 
+namespace internal {
+
+// OpenCV's pinhole distortion with coefficients k = [k1, k2, p1, p2, k3] (5)
+// or [k1, k2, p1, p2, k3, k4, k5, k6] (8), as cv::projectPoints applies them:
+//   radial = (1 + k1 r2 + k2 r2^2 + k3 r2^3) / (1 + k4 r2 + k5 r2^2 + k6 r2^3)
+//   a_d = a radial + 2 p1 a b + p2 (r2 + 2 a^2), b_d = b radial + p1 (r2 + 2 b^2) + 2 p2 a b
+template <int kCoeffs, typename T>
+void OpenCvDistort(const T* k, const T* undistorted, T* distorted) {
+  static_assert(kCoeffs == 5 || kCoeffs == 8, "OpenCV distortion has 5 or 8 coefficients here");
+  const T& a = undistorted[0];
+  const T& b = undistorted[1];
+  const T a2 = a * a;
+  const T b2 = b * b;
+  const T ab = a * b;
+  const T r2 = a2 + b2;
+  T radial = T(1) + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+  if constexpr (kCoeffs == 8) radial = radial / (T(1) + r2 * (k[5] + r2 * (k[6] + r2 * k[7])));
+  distorted[0] = a * radial + T(2) * k[2] * ab + k[3] * (r2 + T(2) * a2);
+  distorted[1] = b * radial + k[2] * (r2 + T(2) * b2) + T(2) * k[3] * ab;
+}
+
+// Projection, undistortion and unprojection shared by the pinhole models
+// whose distortion Derived::Distort(params, undistorted, distorted) is given.
+// A model may define its own Undistort (radtan-4's has an analytic Jacobian)
+// or Unproject (equidistant's goes through the angle); Unproject calls
+// Derived::Undistort.
+template <typename Derived, int kParams>
+struct PinholeBase {
+  static constexpr int kNumParams = kParams;
+  static constexpr bool kIsPinhole = true;
+
+  template <typename T>
+  static bool Project(const T* params, const T* point_in_cam, T* pixel) {
+    if (!(point_in_cam[2] > T(0))) return false;
+    const T normalised[2] = {point_in_cam[0] / point_in_cam[2], point_in_cam[1] / point_in_cam[2]};
+    T distorted[2];
+    Derived::Distort(params, normalised, distorted);
+    pixel[0] = params[0] * distorted[0] + params[2];
+    pixel[1] = params[1] * distorted[1] + params[3];
+    return true;
+  }
+
+  // Newton inversion of Distort (internal::UndistortByNewton), restricted to
+  // Derived::InDomain.
+  static bool Undistort(const double* params, const double* distorted, double* undistorted) {
+    using Jet2 = ceres::Jet<double, 2>;
+    Jet2 jet_params[kParams];
+    for (int i = 0; i < kParams; ++i) jet_params[i] = Jet2(params[i]);
+    double solution[2];
+    const bool ok = UndistortByNewton(
+        [&](const Jet2* in, Jet2* out) { Derived::Distort(jet_params, in, out); }, distorted,
+        solution);
+    if (!ok || !Derived::InDomain(params, solution)) return false;
+    undistorted[0] = solution[0];
+    undistorted[1] = solution[1];
+    return true;
+  }
+
+  static bool Unproject(const double* params, const double* pixel, double* ray_in_cam) {
+    double distorted[2], normalised[2];
+    PixelToPlane(params, pixel, distorted);
+    if (!Derived::Undistort(params, distorted, normalised)) return false;
+    const double norm =
+        std::sqrt(normalised[0] * normalised[0] + normalised[1] * normalised[1] + 1.0);
+    ray_in_cam[0] = normalised[0] / norm;
+    ray_in_cam[1] = normalised[1] / norm;
+    ray_in_cam[2] = 1.0 / norm;
+    return true;
+  }
+};
+
+}  // namespace internal
+
 // Pinhole with radial-tangential (Brown-Conrady, 2 radial + 2 tangential) distortion.
 // Params storage order: [fx, fy, cx, cy, k1, k2, p1, p2]
 //   (fx, fy, cx, cy in pixels; k1, k2, p1, p2 unitless), i.e. Kalibr's
@@ -144,12 +217,10 @@ inline void PixelToPlane(const double* params, const double* pixel, double* plan
 // Distortion of the normalised point (a, b), r2 = a^2 + b^2:
 //   a_d = a (1 + k1 r2 + k2 r2^2) + 2 p1 a b + p2 (r2 + 2 a^2)
 //   b_d = b (1 + k1 r2 + k2 r2^2) + p1 (r2 + 2 b^2) + 2 p2 a b
-struct PinholeRadtanModel {
+struct PinholeRadtanModel : internal::PinholeBase<PinholeRadtanModel, 8> {
   static constexpr CameraModelId kId = CameraModelId::kPinholeRadtan;
-  static constexpr int kNumParams = 8;
   static constexpr const char* kName = "pinhole-radtan";
   static constexpr const char* kParamsInfo = "fx, fy, cx, cy, k1, k2, p1, p2";
-  static constexpr bool kIsPinhole = true;
 
   // Applies the distortion above to the normalised point `undistorted` (a, b),
   // writing (a_d, b_d) to `distorted`. Never fails (the radtan polynomial is
@@ -157,20 +228,6 @@ struct PinholeRadtanModel {
   template <typename T>
   static void Distort(const T* params, const T* undistorted, T* distorted) {
     internal::RadtanDistort(params + 4, undistorted, distorted);
-  }
-
-  // Projects `point_in_cam` (x, y, z, metres) to `pixel` (u, v), pixels.
-  // Returns false, leaving `pixel` untouched, when z <= 0 (or NaN): the point
-  // is not in front of the camera.
-  template <typename T>
-  static bool Project(const T* params, const T* point_in_cam, T* pixel) {
-    if (!(point_in_cam[2] > T(0))) return false;
-    const T normalised[2] = {point_in_cam[0] / point_in_cam[2], point_in_cam[1] / point_in_cam[2]};
-    T distorted[2];
-    Distort(params, normalised, distorted);
-    pixel[0] = params[0] * distorted[0] + params[2];
-    pixel[1] = params[1] * distorted[1] + params[3];
-    return true;
   }
 
   // Inverts Distort by Newton's method (double only): finds the normalised
@@ -218,21 +275,6 @@ struct PinholeRadtanModel {
     return true;
   }
 
-  // Unprojects `pixel` (u, v) to the unit-norm viewing ray `ray_in_cam`
-  // (x, y, z) with z > 0. Fails (returns false, `ray_in_cam` untouched) as
-  // Undistort does.
-  static bool Unproject(const double* params, const double* pixel, double* ray_in_cam) {
-    const double distorted[2] = {(pixel[0] - params[2]) / params[0],
-                                 (pixel[1] - params[3]) / params[1]};
-    double normalised[2];
-    if (!Undistort(params, distorted, normalised)) return false;
-    const double norm =
-        std::sqrt(normalised[0] * normalised[0] + normalised[1] * normalised[1] + 1.0);
-    ray_in_cam[0] = normalised[0] / norm;
-    ray_in_cam[1] = normalised[1] / norm;
-    ray_in_cam[2] = 1.0 / norm;
-    return true;
-  }
 };
 
 // Pinhole with equidistant (Kannala-Brandt, fisheye) distortion.
@@ -245,12 +287,10 @@ struct PinholeRadtanModel {
 //   (a_d, b_d) = (theta_d / r) (a, b)
 // Only rays in front of the camera (theta < pi/2) are represented, as in
 // Kalibr and OpenCV.
-struct PinholeEquidistantModel {
+struct PinholeEquidistantModel : internal::PinholeBase<PinholeEquidistantModel, 8> {
   static constexpr CameraModelId kId = CameraModelId::kPinholeEquidistant;
-  static constexpr int kNumParams = 8;
   static constexpr const char* kName = "pinhole-equi";
   static constexpr const char* kParamsInfo = "fx, fy, cx, cy, k1, k2, k3, k4";
-  static constexpr bool kIsPinhole = true;
 
   // Below r^2 = kSmallRadius2 the factor theta_d / r is evaluated by its
   // series 1 + (k1 - 1/3) r^2 (exact to double precision there), so that
@@ -282,19 +322,6 @@ struct PinholeEquidistantModel {
     }
     distorted[0] = scale * undistorted[0];
     distorted[1] = scale * undistorted[1];
-  }
-
-  // Projects `point_in_cam` (x, y, z, metres) to `pixel` (u, v), pixels.
-  // Returns false, leaving `pixel` untouched, when z <= 0 (or NaN).
-  template <typename T>
-  static bool Project(const T* params, const T* point_in_cam, T* pixel) {
-    if (!(point_in_cam[2] > T(0))) return false;
-    const T normalised[2] = {point_in_cam[0] / point_in_cam[2], point_in_cam[1] / point_in_cam[2]};
-    T distorted[2];
-    Distort(params, normalised, distorted);
-    pixel[0] = params[0] * distorted[0] + params[2];
-    pixel[1] = params[1] * distorted[1] + params[3];
-    return true;
   }
 
   // Inverts theta_d(theta) by Newton's method (double only), starting from
@@ -352,76 +379,6 @@ struct PinholeEquidistantModel {
     return true;
   }
 };
-
-namespace internal {
-
-// OpenCV's pinhole distortion with coefficients k = [k1, k2, p1, p2, k3] (5)
-// or [k1, k2, p1, p2, k3, k4, k5, k6] (8), as cv::projectPoints applies them:
-//   radial = (1 + k1 r2 + k2 r2^2 + k3 r2^3) / (1 + k4 r2 + k5 r2^2 + k6 r2^3)
-//   a_d = a radial + 2 p1 a b + p2 (r2 + 2 a^2), b_d = b radial + p1 (r2 + 2 b^2) + 2 p2 a b
-template <int kCoeffs, typename T>
-void OpenCvDistort(const T* k, const T* undistorted, T* distorted) {
-  static_assert(kCoeffs == 5 || kCoeffs == 8, "OpenCV distortion has 5 or 8 coefficients here");
-  const T& a = undistorted[0];
-  const T& b = undistorted[1];
-  const T a2 = a * a;
-  const T b2 = b * b;
-  const T ab = a * b;
-  const T r2 = a2 + b2;
-  T radial = T(1) + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
-  if constexpr (kCoeffs == 8) radial = radial / (T(1) + r2 * (k[5] + r2 * (k[6] + r2 * k[7])));
-  distorted[0] = a * radial + T(2) * k[2] * ab + k[3] * (r2 + T(2) * a2);
-  distorted[1] = b * radial + k[2] * (r2 + T(2) * b2) + T(2) * k[3] * ab;
-}
-
-// Projection, undistortion and unprojection shared by the pinhole models
-// whose distortion Derived::Distort(params, undistorted, distorted) is given.
-template <typename Derived, int kParams>
-struct PinholeBase {
-  static constexpr int kNumParams = kParams;
-  static constexpr bool kIsPinhole = true;
-
-  template <typename T>
-  static bool Project(const T* params, const T* point_in_cam, T* pixel) {
-    if (!(point_in_cam[2] > T(0))) return false;
-    const T normalised[2] = {point_in_cam[0] / point_in_cam[2], point_in_cam[1] / point_in_cam[2]};
-    T distorted[2];
-    Derived::Distort(params, normalised, distorted);
-    pixel[0] = params[0] * distorted[0] + params[2];
-    pixel[1] = params[1] * distorted[1] + params[3];
-    return true;
-  }
-
-  // Newton inversion of Distort (internal::UndistortByNewton), restricted to
-  // Derived::InDomain.
-  static bool Undistort(const double* params, const double* distorted, double* undistorted) {
-    using Jet2 = ceres::Jet<double, 2>;
-    Jet2 jet_params[kParams];
-    for (int i = 0; i < kParams; ++i) jet_params[i] = Jet2(params[i]);
-    double solution[2];
-    const bool ok = UndistortByNewton(
-        [&](const Jet2* in, Jet2* out) { Derived::Distort(jet_params, in, out); }, distorted,
-        solution);
-    if (!ok || !Derived::InDomain(params, solution)) return false;
-    undistorted[0] = solution[0];
-    undistorted[1] = solution[1];
-    return true;
-  }
-
-  static bool Unproject(const double* params, const double* pixel, double* ray_in_cam) {
-    double distorted[2], normalised[2];
-    PixelToPlane(params, pixel, distorted);
-    if (!Undistort(params, distorted, normalised)) return false;
-    const double norm =
-        std::sqrt(normalised[0] * normalised[0] + normalised[1] * normalised[1] + 1.0);
-    ray_in_cam[0] = normalised[0] / norm;
-    ray_in_cam[1] = normalised[1] / norm;
-    ray_in_cam[2] = 1.0 / norm;
-    return true;
-  }
-};
-
-}  // namespace internal
 
 // Pinhole with OpenCV's default 5-coefficient distortion (k3 added to radtan).
 // Params storage order: [fx, fy, cx, cy, k1, k2, p1, p2, k3], i.e. OpenCV's
