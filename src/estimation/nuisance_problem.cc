@@ -282,16 +282,12 @@ namespace {
 ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
-  // SuiteSparseQR is ~10x faster than Eigen's SparseQR on these problems.
-  co.sparse_linear_algebra_library_type =
-      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
-                                                                            : ceres::EIGEN_SPARSE;
-  // One thread whatever options.num_threads: with two, SuiteSparseQR's parallel
-  // factorisation (TBB) changed the covariance's last bits from run to run on a loaded
-  // machine (scale/scale_test, one run in four with another test beside it), and rigcal
-  // promises the same bits for every --threads. The problems here are small.
-  (void)options;
-  co.num_threads = 1;
+  // Eigen's sparse QR, not SuiteSparseQR (which was several times faster here): SuiteSparseQR's
+  // results changed in their last bits from one Calibrate call to the next in one process
+  // (scale/scale_test, one thread against two, when other tests ran beside it), as its BLAS
+  // kernels follow the heap's alignment; rigcal promises the same bits whatever --threads.
+  co.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  co.num_threads = options.num_threads;
   co.apply_loss_function = true;
   return co;
 }
