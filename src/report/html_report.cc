@@ -172,7 +172,7 @@ std::string LensResidualPlots(const CameraReport& c) {
   return Img(LinePlotPng({radial}, radial_style), radial_style.title) + "<figure>" +
          Img(field, field_style.title) +
          Format("<figcaption>arrows: mean residual of each %d px cell, 1 px of residual drawn "
-                "%.3g px long</figcaption></figure>",
+                "%.3g px long (clipped at 1.5 cells)</figcaption></figure>",
                 cell, scale);
 }
 

@@ -281,12 +281,20 @@ std::string ResidualFieldPng(const std::vector<Eigen::Vector2d>& pixels,
     sum[j * nx + i] += residuals[k];
     ++count[j * nx + i];
   }
-  double longest = 0.0;
+  std::vector<double> lengths;
   for (int c = 0; c < nx * ny; ++c) {
-    if (count[c] >= 3) longest = std::max(longest, (sum[c] / count[c]).norm());
+    if (count[c] >= 3) lengths.push_back((sum[c] / count[c]).norm());
   }
-  // The longest mean residual is drawn 0.9 cell long.
-  const double scale = longest > 0.0 ? 0.9 * cell_px / longest : 1.0;
+  // The 90th percentile of the mean residuals is drawn 0.9 cell long (the few cells at the
+  // image's edge where an under-fitted lens is far off would otherwise shrink the rest to
+  // dots); arrows are clipped at 1.5 cells.
+  double typical = 0.0;
+  if (!lengths.empty()) {
+    const size_t k = lengths.size() * 9 / 10;
+    std::nth_element(lengths.begin(), lengths.begin() + k, lengths.end());
+    typical = lengths[k];
+  }
+  const double scale = typical > 0.0 ? 0.9 * cell_px / typical : 1.0;
   if (arrow_scale != nullptr) *arrow_scale = scale;
   PngCanvas canvas(style);
   plstream& pls = canvas.pls();
@@ -302,7 +310,8 @@ std::string ResidualFieldPng(const std::vector<Eigen::Vector2d>& pixels,
       const int c = j * nx + i;
       if (count[c] < 3) continue;
       const Eigen::Vector2d base((i + 0.5) * cell_px, (j + 0.5) * cell_px);
-      const Eigen::Vector2d d = scale * sum[c] / count[c];
+      Eigen::Vector2d d = scale * sum[c] / count[c];
+      if (d.norm() > 1.5 * cell_px) d *= 1.5 * cell_px / d.norm();
       const Eigen::Vector2d tip = base + d;
       pls.join(base.x(), base.y(), tip.x(), tip.y());
       if (d.norm() > 1e-9) {  // a small head: two strokes back from the tip

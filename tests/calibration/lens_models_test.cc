@@ -23,6 +23,7 @@
 #include "rigcal/detection/aprilgrid_detector.h"
 #include "rigcal/io/camchain_yaml.h"
 #include "rigcal/io/target_yaml.h"
+#include "rigcal/util/atomic_file.h"
 #include "testing/test_util.h"
 
 namespace rigcal {
@@ -79,6 +80,10 @@ std::vector<Camera> TrueCameras(const std::string& set) {
 }
 
 TEST(LensModels, EveryModelCalibratesBackToItsTruth) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "detecting 160 images and calibrating 4 cameras take minutes under ASan; the "
+                  "fisheye pair below runs the wide-angle models' paths sanitized";
+#endif
   const std::string out = testing::MakeTempDir("lens_models");
   const Outcome r = Calibrate({Rendered("lens_models"), "--models", "pinhole-radtan5",
                                "pinhole-rational", "omni-radtan", "omni-none", "--out", out});
@@ -90,6 +95,8 @@ TEST(LensModels, EveryModelCalibratesBackToItsTruth) {
     EXPECT_EQ(j["cameras"][k]["intrinsics_status"], "ok") << k;
     ExpectCameraMatchesTruth(j["cameras"][k], truth[k],
                              truth[k].model_id == CameraModelId::kOmniRadtan ? 3.0 : 0.0);
+    // The right model leaves no radial structure to warn of.
+    EXPECT_FALSE(j["cameras"][k].contains("radial_structure")) << j["cameras"][k]["radial_structure"];
   }
   // camchain.yaml carries each model; the OpenCV ones in the extension.
   const Camchain written = ReadCamchainYaml(out + "/camchain.yaml");
@@ -106,6 +113,10 @@ TEST(LensModels, EveryModelCalibratesBackToItsTruth) {
 // --models auto chooses the rational model (or a richer one) and reports pinhole-radtan
 // rejected by the held-out RMS.
 TEST(LensModels, AutoPicksTheRationalModelForAStronglyDistortedLens) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "30 calibrations take minutes under ASan; pose/model_selection_test runs the "
+                  "selection sanitized on a smaller problem";
+#endif
   const std::string dir = testing::MakeTempDir("lens_auto");
   fs::create_directories(dir + "/data");
   fs::create_directory_symlink(Rendered("lens_models") + "/cam1", dir + "/data/cam0");
@@ -134,9 +145,31 @@ TEST(LensModels, AutoPicksTheRationalModelForAStronglyDistortedLens) {
   }
   EXPECT_GT(radtan, 10.0 * chosen);
   ExpectCameraMatchesTruth(camera, TrueCameras("lens_models")[1]);
-  // The console names the choice and the candidates.
+  // The console names the choice and the candidates; report.html has the table and the
+  // two plots that show an under-fitted lens.
   EXPECT_NE(r.out.find("model chosen by --models auto: pinhole-rational"), std::string::npos)
       << r.out;
+  const std::string html = ReadFileToString(dir + "/out/report.html");
+  EXPECT_NE(html.find("<th>held-out RMS (px)</th>"), std::string::npos);
+  EXPECT_NE(html.find("alt=\"Radial residual vs radius cam0\""), std::string::npos);
+  EXPECT_NE(html.find("alt=\"Mean residual per cell cam0\""), std::string::npos);
+}
+
+// The same lens under radtan-4: calibrated (RMS far above the noise floor), with the
+// warning that names the radial structure left in the residuals.
+TEST(LensModels, UnderFittedLensWarnsOfRadialStructure) {
+  const std::string dir = testing::MakeTempDir("lens_underfit");
+  fs::create_directories(dir + "/data");
+  fs::create_directory_symlink(Rendered("lens_models") + "/cam1", dir + "/data/cam0");
+  fs::copy_file(Rendered("lens_models") + "/target.yaml", dir + "/data/target.yaml");
+  const Outcome r = Calibrate({dir + "/data", "--out", dir + "/out"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("cam0: the residuals still show radial structure"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("richer model than pinhole-radtan"), std::string::npos) << r.err;
+  const Json j = ReadJson(dir + "/out/results.json");
+  EXPECT_TRUE(j["cameras"][0].contains("radial_structure"));
+  EXPECT_GT(j["cameras"][0]["reprojection_rms_px"].get<double>(), 0.2);
 }
 
 TEST(LensModels, TwoHundredDegreeFisheyePair) {

@@ -16,3 +16,6 @@ rigcal_add_test(pose test_images_test SRCS test_images_test.cc
   DEPS rigcal_pose_testing rigcal_render rigcal_detection rigcal_estimation rigcal_io)
 rigcal_add_test(pose intrinsics_propagation_test SRCS intrinsics_propagation_test.cc
   DEPS rigcal_pose_testing)
+rigcal_add_test(pose model_selection_test SRCS model_selection_test.cc
+  DEPS rigcal_pose rigcal_render)
+target_compile_definitions(pose_model_selection_test PRIVATE RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,8 +31,9 @@ std::string HeatMapPng(const std::vector<Eigen::Vector2d>& points, int width, in
 // Histogram of values in [lo, hi) with `bins` bins.
 // The mean residual vector of each cell_px x cell_px cell of the image (cells with at
 // least 3 residuals), drawn as an arrow from the cell's centre, y down as in the image.
-// Arrows are scaled so the longest is 0.9 cell long; `*arrow_scale` (optional) gets the
-// scale (plot pixels of arrow per pixel of residual) for the caption.
+// Arrows are scaled so that the 90th percentile of the cells' means is 0.9 cell long, and
+// clipped at 1.5 cells; `*arrow_scale` (optional) gets the scale (pixels of arrow per pixel
+// of residual) for the caption.
 std::string ResidualFieldPng(const std::vector<Eigen::Vector2d>& pixels,
                              const std::vector<Eigen::Vector2d>& residuals, int width, int height,
                              int cell_px, const PlotStyle& style, double* arrow_scale = nullptr);
