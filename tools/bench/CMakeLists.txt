@@ -73,3 +73,14 @@ target_link_libraries(bench_multicam PRIVATE rigcal_calibration rigcal_render ri
 target_compile_definitions(bench_multicam PRIVATE RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rigcal_set_warnings(bench_multicam)
 set_target_properties(bench_multicam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench_lens_models: rigcal's camera models against cv::calibrateCamera (rational and default),
+# cv::fisheye::calibrate, cv::omnidir::calibrate and mrcal (LENSMODEL_OPENCV8) on the same
+# corners of three lenses (tools/bench/scenes/lens_models_checkerboard.yaml).
+add_executable(bench_lens_models bench_lens_models.cc)
+target_link_libraries(bench_lens_models PRIVATE rigcal_pose rigcal_render rigcal_io ${OpenCV_LIBS}
+  opencv_ccalib)
+target_compile_definitions(bench_lens_models PRIVATE RIGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           RIGCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+rigcal_set_warnings(bench_lens_models)
+set_target_properties(bench_lens_models PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
