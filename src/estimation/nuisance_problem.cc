@@ -279,14 +279,24 @@ void NuisanceProblem::CopyTo(NuisanceState* state) const {
 
 namespace {
 
-ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options) {
+// Problems up to this many parameters take Eigen's sparse QR for their covariance.
+constexpr int kEigenCovarianceMaxParameters = 4000;
+
+ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options,
+                                             int num_parameters) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
-  // Eigen's sparse QR, not SuiteSparseQR (which was several times faster here): SuiteSparseQR's
-  // results changed in their last bits from one Calibrate call to the next in one process
-  // (scale/scale_test, one thread against two, when other tests ran beside it), as its BLAS
-  // kernels follow the heap's alignment; rigcal promises the same bits whatever --threads.
-  co.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  // Eigen's sparse QR up to kEigenCovarianceMaxParameters (a few hundred frames), so that
+  // the bits do not move: SuiteSparseQR's last bits changed from one Calibrate call to the
+  // next in one process (scale/scale_test, one thread against two, when other tests ran
+  // beside it), its BLAS kernels following the heap's alignment. Above that, SuiteSparseQR:
+  // Eigen's took 430 s and 1.4 GB on a 2,000-frame recording where SuiteSparseQR takes
+  // seconds (README, "Limits").
+  const bool small = num_parameters <= kEigenCovarianceMaxParameters;
+  co.sparse_linear_algebra_library_type =
+      small || !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+          ? ceres::EIGEN_SPARSE
+          : ceres::SUITE_SPARSE;
   co.num_threads = options.num_threads;
   co.apply_loss_function = true;
   return co;
@@ -295,7 +305,7 @@ ceres::Covariance::Options CovarianceOptions(const EstimatorOptions& options) {
 }  // namespace
 
 bool NuisanceProblem::Covariance(std::vector<Matrix6d>* covs, std::string* message) {
-  ceres::Covariance covariance(CovarianceOptions(options_));
+  ceres::Covariance covariance(CovarianceOptions(options_, problem_->NumParameters()));
   std::vector<std::pair<const double*, const double*>> blocks;
   for (const double* u : unknowns_) blocks.emplace_back(u, u);
   if (!covariance.Compute(blocks, problem_.get())) {
@@ -335,7 +345,7 @@ bool NuisanceProblem::JointCovariance(Eigen::MatrixXd* cov, std::string* message
   for (size_t i = 0; i < ptrs.size(); ++i) {
     for (size_t j = i; j < ptrs.size(); ++j) blocks.emplace_back(ptrs[i], ptrs[j]);
   }
-  ceres::Covariance covariance(CovarianceOptions(options_));
+  ceres::Covariance covariance(CovarianceOptions(options_, problem_->NumParameters()));
   if (!covariance.Compute(blocks, problem_.get())) {
     *message = "ceres::Covariance failed (rank-deficient Jacobian)";
     return false;
