@@ -173,6 +173,11 @@ TEST(LensModels, UnderFittedLensWarnsOfRadialStructure) {
 }
 
 TEST(LensModels, TwoHundredDegreeFisheyePair) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "detecting 80 fisheye images and three starts per camera take minutes under "
+                  "ASan; camera/wide_models_test and pose/model_selection_test run the models "
+                  "and the wide-angle calibration sanitized";
+#endif
   const std::string set = Rendered("fisheye_stereo");
   // Detection: the corners of every fully visible tag, by the angle of the tag's centre
   // off the optical axis (from the true camera). Measured: 100% below 35 degrees, 94% at

@@ -104,12 +104,30 @@ TEST(WideModels, OmniRadtanMatchesOpenCvOmnidir) {
   }
 }
 
-// pixel -> ray -> pixel over every pixel (1 px grid) the model unprojects;
+// The grid step of the whole-image round trips: every pixel corner, or every other one
+// under AddressSanitizer (which makes these loops over millions of pixels 20x slower).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kGridStep = 2.0;
+#else
+constexpr double kGridStep = 1.0;
+#endif
+
+// The largest angle off axis (radians) among the rays of an 8-px grid over the image.
+double FieldOfViewHalfAngle(const Camera& camera) {
+  double max_theta = 0.0;
+  for (const Eigen::Vector2d& pixel : ImageGrid(camera, 8.0)) {
+    Eigen::Vector3d ray;
+    if (camera.Unproject(pixel, &ray)) max_theta = std::max(max_theta, std::acos(std::min(1.0, ray.z())));
+  }
+  return max_theta;
+}
+
+// pixel -> ray -> pixel over every pixel the model unprojects (grid of kGridStep px);
 // returns the largest angle off axis among them (radians).
 double ExpectPixelRoundTrip(const Camera& camera) {
   double max_error = 0.0, max_theta = 0.0;
   int count = 0, total = 0;
-  for (const Eigen::Vector2d& pixel : ImageGrid(camera, 1.0)) {
+  for (const Eigen::Vector2d& pixel : ImageGrid(camera, kGridStep)) {
     ++total;
     Eigen::Vector3d ray;
     if (!camera.Unproject(pixel, &ray)) continue;
@@ -188,8 +206,7 @@ void ExpectRayRoundTrip(const Camera& camera, double max_theta, uint64_t seed) {
 TEST(WideModels, RayPixelRayRoundTrip) {
   uint64_t seed = 31;
   for (const Camera& camera : NewCameras()) {
-    const double max_theta = ExpectPixelRoundTrip(camera);
-    ExpectRayRoundTrip(camera, std::min(1.05 * max_theta, kPi), seed++);
+    ExpectRayRoundTrip(camera, std::min(1.05 * FieldOfViewHalfAngle(camera), kPi), seed++);
   }
 }
 

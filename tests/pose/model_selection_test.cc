@@ -28,11 +28,14 @@ CameraObservations RationalLens(int frames, double sigma_px) {
 TEST(ModelSelection, RationalLensRejectsRadtanByHeldOutRms) {
   const CameraObservations obs = RationalLens(24, 0.05);
   ModelSelectionOptions options;
-  options.candidates = {CameraModelId::kPinholeRadtan, CameraModelId::kPinholeRational};
+  // ds-none too: the wide-angle calibration path (focal search, three starts) sanitized.
+  options.candidates = {CameraModelId::kPinholeRadtan, CameraModelId::kPinholeRational,
+                        CameraModelId::kDoubleSphere};
   const ModelSelectionResult r = SelectCameraModel(obs, IntrinsicsCalibrationOptions(), options);
   ASSERT_TRUE(r.cross_validated) << r.summary;
   EXPECT_EQ(r.chosen, CameraModelId::kPinholeRational) << r.summary;
-  ASSERT_EQ(r.candidates.size(), 2u);
+  ASSERT_EQ(r.candidates.size(), 3u);
+  EXPECT_TRUE(r.candidates[2].fitted) << r.candidates[2].verdict;
   const ModelCandidateResult& radtan = r.candidates[0];
   const ModelCandidateResult& rational = r.candidates[1];
   std::printf("[ measured ] radtan: train %.4f px, held-out %.4f px; rational: train %.4f px, "
